@@ -282,22 +282,25 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
 void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
   const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
   const std::int64_t onset_ns = t_ns - lag_ns;
-  // Cut-off: the biases of this rest, from samples before the motion could have begun.
-  const double still_s = NsToS(t_ns - rest_start_ns);
-  if (still_s >= config.stillness.t_stop_max_s) TakeBias(onset_ns);
-  rest.Clear();
-  // Re-integrate the recent samples that may already be motion, from the attitude before them.
   const std::size_t cap = history.size();
   const std::size_t start = (hist_head + cap - hist_count) % cap;
   std::size_t first = 0;
   while (first < hist_count && history[(start + first) % cap].s.t_ns <= onset_ns) ++first;
+  // The attitude at the onset: re-levelling during the detector lag already followed the
+  // motion's acceleration, so the current one would turn part of it into a tilt and a bias.
+  if (first < hist_count) q_int = history[(start + first) % cap].q_before;
+  // Cut-off: the biases of this rest, from samples before the motion could have begun, taken
+  // with the attitude the motion starts from.
+  const double still_s = NsToS(t_ns - rest_start_ns);
+  if (still_s >= config.stillness.t_stop_max_s) TakeBias(onset_ns);
+  rest.Clear();
+  // Re-integrate the recent samples that may already be motion, from the attitude before them.
   v.setZero();
   a_prev.setZero();
   g_lowpass = ReferenceForceNav();
   tilt_corr.setZero();
   if (first < hist_count) {
     const HistEntry& e0 = history[(start + first) % cap];
-    q_int = e0.q_before;
     w_prev = first > 0 ? history[(start + first - 1) % cap].s.gyro_rad_s : e0.s.gyro_rad_s;
     a_prev = (first > 0 ? q_int * history[(start + first - 1) % cap].s.accel_m_s2
                         : q_int * e0.s.accel_m_s2) -
