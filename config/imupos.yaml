@@ -230,6 +230,13 @@ attitude:
   # Range: true | false.
   learn_motion_tilt_drift: true
 
+  # After a motion, the rest must last this long before the tilt the motion left is measured
+  # against the rest's mean force, which also gives the rest's gravity.
+  # Half a second of samples measures the tilt far better than one stillness window; a foot's
+  # stance is shorter (config/profiles/foot_mounted.yaml).
+  # Unit: s. Range: [0.001, 60].
+  rest_compare_s: 0.5
+
 # -------------------------------------------------------------------------------------------------
 # Integration: specific force, rotated to nav with gravity removed, is integrated twice to position
 # between rests; at each rest the velocity is set to zero.

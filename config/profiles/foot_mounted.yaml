@@ -22,3 +22,6 @@ stillness:
   min_still_s: 0.04
   fast_min_still_s: 0.04
   horizontal_accel_limit_m_s2: 1.5
+
+attitude:
+  rest_compare_s: 0.04               # a stance is shorter than the default half second

@@ -114,6 +114,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   foot.stillness.min_still_s = 0.04;
   foot.stillness.fast_min_still_s = 0.04;
   foot.stillness.horizontal_accel_limit_m_s2 = 1.5;
+  foot.attitude.rest_compare_s = 0.04;
   std::vector<core::ImuSample> samples;
   std::string err;
   ASSERT_TRUE(io::ReadImuCsv(path, &samples, &err)) << err;
@@ -130,7 +131,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   ASSERT_GT(n_last, 0);
   const double closure_m = (last / n_last - first / n_first).norm();
   RecordProperty("loop_closure_m", std::to_string(closure_m));
-  EXPECT_LT(closure_m, 0.25);  // measured 0.147 m; x-io's own offline result is 0.082 m
+  EXPECT_LT(closure_m, 0.13);  // measured 0.086 m; x-io's own offline result is 0.082 m
 }
 
 }  // namespace

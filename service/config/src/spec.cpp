@@ -319,6 +319,10 @@ std::vector<Entry> MakeEntries() {
       Bool("attitude.learn_motion_tilt_drift", kAttitude, &AttitudeConfig::learn_motion_tilt_drift,
            "Learn the tilt drift seen over a motion (the gravity mismatch at the next rest over "
            "the motion's duration) and remove it during later motions."),
+      Real("attitude.rest_compare_s", kAttitude, &AttitudeConfig::rest_compare_s,
+           Between(0.001, 60.0), "s",
+           "After a motion, the rest must last this long before the tilt the motion left is "
+           "measured against the rest's mean force, which also gives the rest's gravity."),
 
       // --- integration ---
       Bool("integration.dedrift_at_stop", kIntegration, &IntegrationConfig::dedrift_at_stop,

@@ -72,6 +72,9 @@ class DeviceEstimator::Impl {
     have_prev = false;
     g_lowpass.setZero();
     tilt_corr.setZero();
+    rest_compared = true;
+    last_motion_s = 0.0;
+    q_rest_entry.setIdentity();
   }
   struct HistEntry {
     ImuSample s;
@@ -125,6 +128,10 @@ class DeviceEstimator::Impl {
   void StartMotion(std::int64_t t_ns) noexcept;
   void EnterStill(std::int64_t t_ns) noexcept;
   void Relevel(double dt_s) noexcept;
+  void CompareRest() noexcept;
+  Eigen::Vector3d RestMeanForce() const noexcept {
+    return rest_force_sum / static_cast<double>(std::max<std::size_t>(rest_force_n, 1));
+  }
   // During motion: has the window test said rest, with a constant horizontal force, for
   // steady_force_still_s? (A rest seen through a tilt error; see StillnessConfig.)
   bool SteadyForceRest(std::int64_t t_ns) noexcept {
@@ -195,6 +202,9 @@ class DeviceEstimator::Impl {
   std::size_t rest_pushes_since_bias = 0;
   Eigen::Vector3d rest_force_sum = Eigen::Vector3d::Zero();  // body force summed over this rest
   std::size_t rest_force_n = 0;
+  Eigen::Quaterniond q_rest_entry = Eigen::Quaterniond::Identity();  // attitude at the stop
+  bool rest_compared = true;   // this rest's tilt comparison is done (or not wanted)
+  double last_motion_s = 0.0;  // duration of the motion that ended at this rest
   StepResult result;
 };
 
@@ -239,6 +249,7 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
   rest_pushes_since_bias = 0;
   rest_force_sum.setZero();
   rest_force_n = 0;
+  rest_compared = true;  // no motion came before the alignment rest
   v.setZero();
   result.aligned_now = true;
   result.bias_updated = true;
@@ -329,19 +340,10 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
     const double since_stop_s = NsToS(t_ns - stop_ns);
     p -= v * (0.5 * moving_s + since_stop_s);
   }
-  const double motion_s = NsToS(stop_ns - motion_start_ns);
-  if (motion_s >= kMinMotionForDriftS) {
-    Eigen::Vector3d e = TiltError(q_int, detector.mean_accel());
-    e.z() = 0.0;
-    // How fast this device's gyro tilt really drifts in motion (what is left after the learned
-    // drift is removed): it bounds how fast the published tilt may follow the accelerometer.
-    const double rate = e.norm() / motion_s;
-    tilt_drift_rate_rad_s =
-        tilt_drift_rate_rad_s == 0.0
-            ? rate
-            : tilt_drift_rate_rad_s + kDriftGain * (rate - tilt_drift_rate_rad_s);
-    if (config.attitude.learn_motion_tilt_drift) drift_rate_nav += kDriftGain * e / motion_s;
-  }
+  // The tilt the motion left is measured once the rest's mean is good (CompareRest).
+  last_motion_s = NsToS(stop_ns - motion_start_ns);
+  q_rest_entry = q_int;
+  rest_compared = false;
   v.setZero();
   a_prev.setZero();
   state = MotionState::kStill;
@@ -360,6 +362,29 @@ void DeviceEstimator::Impl::Relevel(double dt_s) noexcept {
   const double tau = config.attitude.relevel_time_constant_s;
   const double k = tau > 0.0 ? std::min(1.0, dt_s / tau) : 1.0;
   q_int = (RotationVectorToQuaternion(k * e) * q_int).normalized();
+}
+
+void DeviceEstimator::Impl::CompareRest() noexcept {
+  rest_compared = true;
+  const Eigen::Vector3d f_mean = RestMeanForce();
+  if (last_motion_s >= kMinMotionForDriftS) {
+    // The tilt error the gyro attitude carried into this rest, against the rest's mean force
+    // (not one noisy window): how fast this device's gyro tilt really drifts in motion (what is
+    // left after the learned drift is removed). It bounds how fast the published tilt may follow
+    // the accelerometer, and may be learned and removed.
+    Eigen::Vector3d e = TiltError(q_rest_entry, f_mean);
+    e.z() = 0.0;
+    const double rate = e.norm() / last_motion_s;
+    tilt_drift_rate_rad_s =
+        tilt_drift_rate_rad_s == 0.0
+            ? rate
+            : tilt_drift_rate_rad_s + kDriftGain * (rate - tilt_drift_rate_rad_s);
+    if (config.attitude.learn_motion_tilt_drift) drift_rate_nav += kDriftGain * e / last_motion_s;
+  }
+  // The nav-frame offset that goes with this rest: the vertical remainder of its mean force. A
+  // rest too short for the median at t_stop_max still starts the next motion with its own
+  // gravity, not the last long rest's.
+  bias.accel_nav_m_s2 = Eigen::Vector3d(0.0, 0.0, f_mean.norm() - gravity);
 }
 
 void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
@@ -446,6 +471,10 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
       rest_force_sum += s.accel_m_s2;
       ++rest_force_n;
       const double still_s = NsToS(s.t_ns - rest_start_ns);
+      if (!rest_compared && still_s >= config.attitude.rest_compare_s &&
+          rest_force_n >= kMinRestSamples) {
+        CompareRest();
+      }
       const std::size_t refresh = std::max<std::size_t>(
           static_cast<std::size_t>(config.bias.median_window), kMinRestSamples);
       if (still_s >= config.stillness.t_stop_max_s &&

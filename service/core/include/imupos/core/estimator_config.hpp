@@ -99,6 +99,9 @@ struct AttitudeConfig {
   // Learn the tilt drift seen over a motion (gravity mismatch at the next rest / duration) and
   // remove it during later motions.
   bool learn_motion_tilt_drift = true;
+  // After a motion, the rest must last this long before the tilt it left is measured against the
+  // rest's mean force (tilt drift above) and the rest's own gravity is taken from that mean.
+  double rest_compare_s = 0.5;
 };
 
 struct IntegrationConfig {
