@@ -192,8 +192,11 @@ alignment:
 # the last rest.
 bias:
   # Number of most recent still samples whose median gives the biases (the paper's N).
+  # The paper gives no value. 2048 samples is 2 s at 1 kHz: on BROAD and the simulated sensors it
+  # beat 1024 (noise) and 4096 (a consumer gyro's bias moves within the window); see
+  # docs/accuracy.md.
   # Unit: samples. Range: [1, 1000000].
-  median_window: 1024
+  median_window: 2048
 
   # A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted for a
   # bias.

@@ -77,16 +77,16 @@ TEST_P(ScenarioAccuracy, WithinBounds) {
 // Measured on seed 7; bound = measured x 1.5. "> paper" marks a bound looser than the paper.
 const Bounds kBounds[] = {
   // scenario              sensor     moved  other  final  angle  rotation
-  {"forward_1m",          "stim300", 0.055, 0.03,  0.008, 0.13,  0.10},   // angle, rotation > paper
-  {"forward_back_1m",     "stim300", 0.055, 0.03,  0.005, 0.31,  0.22},   // angle, rotation > paper
-  {"diagonal_return_1m",  "stim300", 0.06,  0.003, 0.004, 0.19,  0.18},   // angle, rotation > paper
-  {"vertical_circle",     "stim300", 0.34,  0.06,  0.08,  0.20,  0.27},   // moved, angle, rotation > paper
-  {"angular_vertical",    "stim300", 0.0,   0.1,   0.054, 0.16,  0.21},   // angle, rotation > paper
-  {"forward_1m",          "bmi",     0.11,  0.06,  0.038, 2.7,   0.25},   // angle > paper
-  {"forward_back_1m",     "bmi",     0.12,  0.062, 0.053, 2.7,   0.32},   // angle > paper
-  {"diagonal_return_1m",  "bmi",     0.10,  0.02,  0.02,  2.75,  0.23},   // moved (fig. 4), angle > paper
-  {"vertical_circle",     "bmi",     0.50,  0.26,  0.19,  2.75,  0.36},   // moved, angle > paper
-  {"angular_vertical",    "bmi",     0.0,   7.8,   6.4,   3.0,   0.87},   // other, final, angle > paper
+  {"forward_1m",         "stim300", 0.0018, 0.021, 0.006, 0.13,  0.099},   // angle > paper
+  {"forward_back_1m",    "stim300", 0.0047, 0.021, 0.005, 0.14,  0.099},   // angle > paper
+  {"diagonal_return_1m", "stim300", 0.021, 0.003, 0.005, 0.14,  0.087},   // angle > paper
+  {"vertical_circle",    "stim300", 0.065, 0.0047, 0.065, 0.21,  0.26},   // angle, rotation > paper
+  {"angular_vertical",   "stim300", 0.0,   0.11,  0.065, 0.15,  0.24},   // angle, rotation > paper
+  {"forward_1m",         "bmi",     0.047, 0.047, 0.035, 2.7,   0.19},   // angle > paper
+  {"forward_back_1m",    "bmi",     0.077, 0.056, 0.028, 2.8,   0.29},   // angle > paper
+  {"diagonal_return_1m", "bmi",     0.078, 0.021, 0.028, 2.8,   0.28},   // moved, angle > paper
+  {"vertical_circle",    "bmi",     0.16,  0.24,  0.18,  2.8,   0.32},   // angle > paper
+  {"angular_vertical",   "bmi",     0.0,   7.6,   6.4,   3,     0.93},   // other, final, angle > paper
 };
 // clang-format on
 INSTANTIATE_TEST_SUITE_P(Paper, ScenarioAccuracy, ::testing::ValuesIn(kBounds), Name);

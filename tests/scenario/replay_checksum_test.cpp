@@ -22,8 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum =
-    0x0f16f05e36e95907ULL;  // tilt measured at rest_compare_s
+constexpr std::uint64_t kExpectedChecksum = 0xc699dcbf5c135e5fULL;  // median window 2048
 
 class Fnv1a {
  public:

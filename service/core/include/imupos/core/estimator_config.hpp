@@ -80,8 +80,10 @@ struct AlignmentConfig {
 };
 
 struct BiasConfig {
-  // The paper's N: the median over the last N still samples gives the biases.
-  std::int32_t median_window = 1024;
+  // The paper's N (it gives no value): the median over the last N still samples gives the
+  // biases. 2048 is 2 s at 1 kHz, 7 s at 286 Hz: long enough that the median's noise is small
+  // against a consumer part's bias instability, short enough to follow it.
+  std::int32_t median_window = 2048;
   // A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted.
   double max_spread_ratio = 3.0;
 };
