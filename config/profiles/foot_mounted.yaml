@@ -25,3 +25,6 @@ stillness:
 
 attitude:
   rest_compare_s: 0.04               # a stance is shorter than the default half second
+
+bias:
+  max_spread_ratio: 55               # sqrt(3000): a stance's spread, on the threshold's own scale

@@ -115,6 +115,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   foot.stillness.fast_min_still_s = 0.04;
   foot.stillness.horizontal_accel_limit_m_s2 = 1.5;
   foot.attitude.rest_compare_s = 0.04;
+  foot.bias.max_spread_ratio = 55;
   std::vector<core::ImuSample> samples;
   std::string err;
   ASSERT_TRUE(io::ReadImuCsv(path, &samples, &err)) << err;

@@ -80,6 +80,27 @@ TEST(Estimator, RecoversAOneMetreMoveBetweenRests) {
   EXPECT_EQ(r.still.back().transitions, 2u);
 }
 
+TEST(Estimator, APauseShorterThanTStopMaxPublishesItsOwnGravityAsAnEstimate) {
+  // 4 s rest, 2.5 s move, then a 0.9 s pause: too short for the medians (t_stop_max 1 s), long
+  // enough for the rest comparison (0.5 s). The reference force in use must be published.
+  DeviceEstimator e;
+  const auto samples =
+      test::RestMoveRest(400, 4, 2.5, 0.9, Eigen::Vector3d(1.0, 0.0, 0.0), test::MemsNoise(4));
+  std::uint64_t sequence_before_stop = 0;
+  for (const auto& s : samples) {
+    e.Step(s);
+    if (NsToS(s.t_ns) < 6.5) sequence_before_stop = e.bias().sequence;
+  }
+  const BiasEstimate& b = e.bias();
+  ASSERT_TRUE(e.pose().still);
+  EXPECT_EQ(b.sequence, sequence_before_stop + 1);
+  EXPECT_TRUE(b.accepted);
+  EXPECT_GE(NsToS(b.window_start_ns), 6.5);  // this pause's samples only
+  EXPECT_GT(b.window_end_ns, b.window_start_ns);
+  EXPECT_EQ(b.accel_nav_m_s2.head<2>(), Eigen::Vector2d::Zero());
+  EXPECT_LT(std::abs(b.accel_nav_m_s2.z()), 0.01);  // the same gravity as the first rest's
+}
+
 TEST(Estimator, DriftAgeGrowsDuringMotionAndResetsAtRest) {
   DeviceEstimator e;
   const Trace r =

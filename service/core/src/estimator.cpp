@@ -73,6 +73,7 @@ class DeviceEstimator::Impl {
     g_lowpass.setZero();
     tilt_corr.setZero();
     rest_compared = true;
+    rest_has_median = false;
     last_motion_s = 0.0;
     q_rest_entry.setIdentity();
   }
@@ -124,14 +125,14 @@ class DeviceEstimator::Impl {
     }
   }
   void Align(const RestStats& st, std::int64_t t_ns) noexcept;
+  // Books a new estimate from a rest's statistics (sequence, window, spreads) and applies the
+  // spread checks; true when it may be used.
+  bool RecordRestEstimate(const RestStats& st) noexcept;
   bool TakeBias(std::int64_t cutoff_ns) noexcept;
   void StartMotion(std::int64_t t_ns) noexcept;
   void EnterStill(std::int64_t t_ns) noexcept;
   void Relevel(double dt_s) noexcept;
-  void CompareRest() noexcept;
-  Eigen::Vector3d RestMeanForce() const noexcept {
-    return rest_force_sum / static_cast<double>(std::max<std::size_t>(rest_force_n, 1));
-  }
+  void CompareRest(std::int64_t t_ns) noexcept;
   // During motion: has the window test said rest, with a constant horizontal force, for
   // steady_force_still_s? (A rest seen through a tilt error; see StillnessConfig.)
   bool SteadyForceRest(std::int64_t t_ns) noexcept {
@@ -203,8 +204,9 @@ class DeviceEstimator::Impl {
   Eigen::Vector3d rest_force_sum = Eigen::Vector3d::Zero();  // body force summed over this rest
   std::size_t rest_force_n = 0;
   Eigen::Quaterniond q_rest_entry = Eigen::Quaterniond::Identity();  // attitude at the stop
-  bool rest_compared = true;   // this rest's tilt comparison is done (or not wanted)
-  double last_motion_s = 0.0;  // duration of the motion that ended at this rest
+  bool rest_compared = true;     // this rest's tilt comparison is done (or not wanted)
+  bool rest_has_median = false;  // a median estimate was taken in this rest
+  double last_motion_s = 0.0;    // duration of the motion that ended at this rest
   StepResult result;
 };
 
@@ -249,16 +251,13 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
   rest_pushes_since_bias = 0;
   rest_force_sum.setZero();
   rest_force_n = 0;
-  rest_compared = true;  // no motion came before the alignment rest
+  rest_has_median = true;  // the alignment rest's medians are the first estimate
   v.setZero();
   result.aligned_now = true;
   result.bias_updated = true;
 }
 
-bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
-  RestStats st;
-  if (!rest.Compute(cutoff_ns, kMinRestSamples, &st)) return false;
-  rest_pushes_since_bias = 0;
+bool DeviceEstimator::Impl::RecordRestEstimate(const RestStats& st) noexcept {
   const double ratio = config.bias.max_spread_ratio;
   const double accel_limit = ratio * std::max(accel_noise, config.stillness.accel_noise_floor_m_s2);
   const double gyro_limit = ratio * std::max(gyro_noise, config.stillness.gyro_noise_floor_rad_s);
@@ -282,6 +281,15 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
   }
   bias.accepted = true;
   bias.reject_reason = "";
+  return true;
+}
+
+bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
+  RestStats st;
+  if (!rest.Compute(cutoff_ns, kMinRestSamples, &st)) return false;
+  rest_pushes_since_bias = 0;
+  rest_has_median = true;
+  if (!RecordRestEstimate(st)) return false;
   bias.gyro_body_rad_s = st.gyro_median;
   // The paper's zero bias in the nav frame: the whole rest specific force less g, taken with
   // the attitude the motion will start from.
@@ -334,16 +342,16 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
   const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
   // The motion ended about one detector lag before the test first said rest.
   const std::int64_t stop_ns = std::max(motion_start_ns, raw_still_since_ns - lag_ns);
+  last_motion_s = NsToS(stop_ns - motion_start_ns);
   if (config.integration.dedrift_at_stop) {
     // Velocity error grew from 0 at the onset to v at the stop (linear model), then stayed.
-    const double moving_s = NsToS(stop_ns - motion_start_ns);
     const double since_stop_s = NsToS(t_ns - stop_ns);
-    p -= v * (0.5 * moving_s + since_stop_s);
+    p -= v * (0.5 * last_motion_s + since_stop_s);
   }
   // The tilt the motion left is measured once the rest's mean is good (CompareRest).
-  last_motion_s = NsToS(stop_ns - motion_start_ns);
   q_rest_entry = q_int;
   rest_compared = false;
+  rest_has_median = false;
   v.setZero();
   a_prev.setZero();
   state = MotionState::kStill;
@@ -364,9 +372,11 @@ void DeviceEstimator::Impl::Relevel(double dt_s) noexcept {
   q_int = (RotationVectorToQuaternion(k * e) * q_int).normalized();
 }
 
-void DeviceEstimator::Impl::CompareRest() noexcept {
+void DeviceEstimator::Impl::CompareRest(std::int64_t t_ns) noexcept {
   rest_compared = true;
-  const Eigen::Vector3d f_mean = RestMeanForce();
+  RestStats st;
+  if (!rest.Compute(t_ns, kMinRestSamples, &st)) return;
+  const Eigen::Vector3d& f_mean = st.accel_mean;
   if (last_motion_s >= kMinMotionForDriftS) {
     // The tilt error the gyro attitude carried into this rest, against the rest's mean force
     // (not one noisy window): how fast this device's gyro tilt really drifts in motion (what is
@@ -381,10 +391,12 @@ void DeviceEstimator::Impl::CompareRest() noexcept {
             : tilt_drift_rate_rad_s + kDriftGain * (rate - tilt_drift_rate_rad_s);
     if (config.attitude.learn_motion_tilt_drift) drift_rate_nav += kDriftGain * e / last_motion_s;
   }
-  // The nav-frame offset that goes with this rest: the vertical remainder of its mean force. A
-  // rest too short for the median at t_stop_max still starts the next motion with its own
-  // gravity, not the last long rest's.
-  bias.accel_nav_m_s2 = Eigen::Vector3d(0.0, 0.0, f_mean.norm() - gravity);
+  // The nav-frame offset that goes with this rest, published as an estimate like the medians:
+  // the vertical remainder of its mean force. A rest too short for the median at t_stop_max
+  // still starts the next motion with its own gravity, not the last long rest's.
+  if (RecordRestEstimate(st)) {
+    bias.accel_nav_m_s2 = Eigen::Vector3d(0.0, 0.0, f_mean.norm() - gravity);
+  }
 }
 
 void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
@@ -472,14 +484,13 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
       ++rest_force_n;
       const double still_s = NsToS(s.t_ns - rest_start_ns);
       if (!rest_compared && still_s >= config.attitude.rest_compare_s &&
-          rest_force_n >= kMinRestSamples) {
-        CompareRest();
+          rest.size() >= kMinRestSamples) {
+        CompareRest(s.t_ns);
       }
       const std::size_t refresh = std::max<std::size_t>(
           static_cast<std::size_t>(config.bias.median_window), kMinRestSamples);
       if (still_s >= config.stillness.t_stop_max_s &&
-          (!bias.valid || rest_pushes_since_bias >= refresh ||
-           bias.window_end_ns < rest_start_ns)) {
+          (!rest_has_median || rest_pushes_since_bias >= refresh)) {
         const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
         TakeBias(s.t_ns - lag_ns);
       }
