@@ -20,7 +20,7 @@ set(imupos_bench_smoke_estimator $<TARGET_FILE:imupos-estimator-bench> --smoke)
 if(TARGET imupos-service)
   find_package(Threads REQUIRED)
   add_executable(imupos-bench-relay relay_main.cpp)
-  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds Threads::Threads
+  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds imupos::io Threads::Threads
                         imupos::build_flags)
 
   set(imupos_bench_defs

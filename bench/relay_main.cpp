@@ -12,9 +12,7 @@
 //                estimator or any bookkeeping): tells the hand-off's share of the cost from the
 //                estimator's
 //   Runs until SIGINT/SIGTERM. Exit codes: 0 stopped, 2 bad arguments, 3 DDS set-up failed.
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -31,6 +29,7 @@
 #include "imupos/dds/participant.hpp"
 #include "imupos/dds/sample_queue.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/io/stop_signal.hpp"
 
 namespace {
 
@@ -38,9 +37,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace idds = imupos::dds;
 namespace msg = imupos::msg;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) { g_stop.store(true); }
 
 // Fills a pose from a reading: every field written, so the message is the service's size.
 void FillPose(const msg::ImuReading& r, msg::Pose* pose) {
@@ -110,7 +106,7 @@ void RunHandoffWorker(idds::SampleQueue* queue, fdds::DataWriter* writer) {
   msg::Pose pose;
   pose.frame("nav");
   msg::ImuReading reading;
-  while (!g_stop.load()) {
+  while (!imupos::io::StopRequested()) {
     const std::size_t n =
         queue->PopUntil(&batch, std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
     for (std::size_t i = 0; i < n; ++i) {
@@ -148,11 +144,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "imupos-bench-relay: --domain must be in [0, 232]\n");
     return 2;
   }
-  struct sigaction action {};
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  imupos::io::InstallStopHandlers();
   try {
     idds::LoadQosProfiles(qos);
     // Declared before the participant, so they outlive its readers (deleted with it).
@@ -175,7 +167,8 @@ int main(int argc, char** argv) {
                              fdds::StatusMask::data_available());
       // Readings that arrive before the worker runs wait in the queue.
       if (handoff) worker = std::thread([&] { RunHandoffWorker(&queue, writer); });
-      while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      while (!imupos::io::StopRequested())
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
       if (worker.joinable()) {
         queue.Wake();
         worker.join();

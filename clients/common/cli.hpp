@@ -8,6 +8,7 @@
 #include <string>
 
 #include "imupos/io/parse.hpp"
+#include "imupos/io/stop_signal.hpp"
 
 namespace imupos::clients {
 
@@ -21,8 +22,8 @@ using io::ParseUint64;
 constexpr long kMaxDomainId = 232;
 
 // SIGINT and SIGTERM set a flag (the handler does nothing else); StopRequested() reads it.
-void InstallStopHandlers();
-bool StopRequested();
+using io::InstallStopHandlers;
+using io::StopRequested;
 
 // True when the stream is a terminal (progress bars and in-place tables only then).
 bool IsTerminal(std::FILE* stream);

@@ -7,8 +7,6 @@
 //   2  bad command line or configuration: nothing was started (the message names key, value and
 //      rule), including a QoS profile file that cannot be loaded or cannot honour the config
 //   3  DDS set-up failed (participant, topic, writer or reader could not be created)
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -19,6 +17,7 @@
 #include "imupos/dds/log.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/dds/service.hpp"
+#include "imupos/io/stop_signal.hpp"
 
 namespace {
 
@@ -26,10 +25,6 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitConfig = 2;
 constexpr int kExitDds = 3;
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void OnSignal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage =
     "usage: imupos-service [--config FILE] [--domain ID] [--service-id NAME] [--print-config]\n"
@@ -149,18 +144,14 @@ int main(int argc, char** argv) {
     return kExitConfig;
   }
 
-  struct sigaction action {};
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  imupos::io::InstallStopHandlers();
 
   try {
     idds::ServiceOptions options;
     options.service_id = args.service_id;
     idds::Service service(config, options);
     service.Start();
-    while (!g_stop.load()) {
+    while (!imupos::io::StopRequested()) {
       const timespec period{0, 20'000'000};  // 20 ms: how soon a signal is acted on
       nanosleep(&period, nullptr);
     }

@@ -6,7 +6,7 @@
 
 add_library(imupos_itest_common STATIC itest_common.cpp)
 target_include_directories(imupos_itest_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imupos_itest_common PUBLIC imupos::dds imupos::sim imupos::config
+target_link_libraries(imupos_itest_common PUBLIC imupos::dds imupos::sim imupos::config imupos::io
                       PRIVATE imupos::build_flags)
 
 add_executable(imupos-itest-pub itest_pub_main.cpp)

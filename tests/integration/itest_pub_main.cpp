@@ -8,9 +8,7 @@
 // --burst      between sample times FROM_S and TO_S (from the start) publish at PACE instead
 // Exit codes: 0 all published and acknowledged, 1 not matched / not acknowledged, 2 bad args,
 // 3 stopped by a signal.
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <map>
@@ -21,15 +19,13 @@
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/io/stop_signal.hpp"
 #include "itest_common.hpp"
 
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) { g_stop.store(true); }
 
 struct Args {
   int domain = -1;
@@ -80,8 +76,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "imupos-itest-pub: bad arguments\n");
     return 2;
   }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  imupos::io::InstallStopHandlers();
 
   std::vector<std::vector<imupos::itest::Reading>> streams;
   std::size_t longest = 0;
@@ -118,7 +113,7 @@ int main(int argc, char** argv) {
         [&] {
           fdds::PublicationMatchedStatus st;
           writer->get_publication_matched_status(st);
-          return st.current_count > 0 || g_stop.load();
+          return st.current_count > 0 || imupos::io::StopRequested();
         },
         std::chrono::seconds(15));
     if (!matched) {
@@ -144,7 +139,7 @@ int main(int argc, char** argv) {
 
     const auto start = std::chrono::steady_clock::now();
     double wall_offset_s = 0.0;
-    for (std::size_t k = 0; k < longest && !g_stop.load(); ++k) {
+    for (std::size_t k = 0; k < longest && !imupos::io::StopRequested(); ++k) {
       const double t_s = static_cast<double>(k) / rate_hz;
       const double pace =
           (t_s >= args.burst_from_s && t_s < args.burst_to_s) ? args.burst_pace : args.pace;
@@ -181,7 +176,7 @@ int main(int argc, char** argv) {
         total, streams.size(), static_cast<unsigned long long>(written),
         static_cast<unsigned long long>(failed), elapsed_s,
         acked ? "acknowledged" : "NOT acknowledged");
-    if (g_stop.load()) {
+    if (imupos::io::StopRequested()) {
       code = 3;
     } else if (!acked) {
       code = 1;

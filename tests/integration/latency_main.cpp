@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -27,6 +26,7 @@
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/io/stop_signal.hpp"
 #include "itest_common.hpp"
 
 namespace {
@@ -35,9 +35,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace idds = imupos::dds;
 namespace msg = imupos::msg;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) { g_stop.store(true); }
 
 std::int64_t NowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -99,7 +96,7 @@ int RunRelay(int domain) {
   relay.set_writer(writer);
   participant.MakeReader(participant.MakeTopic(idds::kImuTopic, new msg::ImuPubSubType()),
                          idds::kProfileImuReader, &relay, fdds::StatusMask::data_available());
-  while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (!imupos::io::StopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return 0;
 }
 
@@ -125,7 +122,7 @@ int RunProbe(int domain, double rate_hz, std::size_t skip) {
           fdds::SubscriptionMatchedStatus sub;
           writer->get_publication_matched_status(pub);
           reader->get_subscription_matched_status(sub);
-          return (pub.current_count > 0 && sub.current_count > 0) || g_stop.load();
+          return (pub.current_count > 0 && sub.current_count > 0) || imupos::io::StopRequested();
         },
         std::chrono::seconds(15));
     if (!matched) {
@@ -135,7 +132,7 @@ int RunProbe(int domain, double rate_hz, std::size_t skip) {
     msg::Imu imu;
     imu.device_id(spec.device_id);
     const auto start = std::chrono::steady_clock::now();
-    for (std::size_t k = 0; k < readings.size() && !g_stop.load(); ++k) {
+    for (std::size_t k = 0; k < readings.size() && !imupos::io::StopRequested(); ++k) {
       std::this_thread::sleep_until(
           start + std::chrono::duration<double>(static_cast<double>(k) / rate_hz));
       idds::ToMsg(readings[k].sample, readings[k].seq, &imu.reading());
@@ -194,8 +191,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "imupos-latency: bad arguments\n");
     return 2;
   }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  imupos::io::InstallStopHandlers();
   idds::LoadQosProfiles(idds::DefaultQosFile());
   return mode == "probe" ? RunProbe(domain, rate_hz, skip) : RunRelay(domain);
 }
