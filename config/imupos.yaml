@@ -212,6 +212,14 @@ attitude:
   # Unit: s. Range: >= 0.
   relevel_time_constant_s: 0.5
 
+  # After a stop, roll and pitch are left to the gyro this long before the pull toward gravity
+  # starts.
+  # The stillness window cannot see the tail of a smooth deceleration (it changes the force slowly,
+  # as a tilt would), so the first part of a rest still carries force that is no tilt. Keep it well
+  # below the shortest rest that should be levelled (a foot's stance: see the foot profile).
+  # Unit: s. Range: [0, 10].
+  relevel_hold_s: 0.15
+
   # During motion, time constant of the accelerometer low-pass in a gyro-stabilised frame that the
   # published tilt follows (0: off; position never uses it).
   # Aiding the tilt with the accelerometer during motion would leak the acceleration of the motion

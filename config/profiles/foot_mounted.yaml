@@ -25,6 +25,7 @@ stillness:
 
 attitude:
   rest_compare_s: 0.04               # a stance is shorter than the default half second
+  relevel_hold_s: 0.04               # one stillness window of the stance, not the default 0.15 s
 
 bias:
   max_spread_ratio: 55               # sqrt(3000): a stance's spread, on the threshold's own scale

@@ -115,6 +115,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   foot.stillness.fast_min_still_s = 0.04;
   foot.stillness.horizontal_accel_limit_m_s2 = 1.5;
   foot.attitude.rest_compare_s = 0.04;
+  foot.attitude.relevel_hold_s = 0.04;
   foot.bias.max_spread_ratio = 55;
   std::vector<core::ImuSample> samples;
   std::string err;
@@ -132,7 +133,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   ASSERT_GT(n_last, 0);
   const double closure_m = (last / n_last - first / n_first).norm();
   RecordProperty("loop_closure_m", std::to_string(closure_m));
-  EXPECT_LT(closure_m, 0.13);  // measured 0.086 m; x-io's own offline result is 0.082 m
+  EXPECT_LT(closure_m, 0.1);  // measured 0.070 m; x-io's own offline result is 0.082 m
 }
 
 }  // namespace

@@ -22,7 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0xc699dcbf5c135e5fULL;  // median window 2048
+constexpr std::uint64_t kExpectedChecksum = 0x69900667cb877818ULL;  // relevel hold 0.15 s
 
 class Fnv1a {
  public:

@@ -101,6 +101,46 @@ TEST(Estimator, APauseShorterThanTStopMaxPublishesItsOwnGravityAsAnEstimate) {
   EXPECT_LT(std::abs(b.accel_nav_m_s2.z()), 0.01);  // the same gravity as the first rest's
 }
 
+// Largest change of the published tilt over the rest after a pure translation, against the
+// tilt just before the move: the true attitude never changes.
+// Largest tilt of the published attitude over the second after the stop of a pure translation
+// (the device never turns) whose braking leaves a slow tail: 0.04 m/s^2 fading to zero over
+// 0.35 s, gentle enough for the window test to call rest during it.
+double TiltAfterABrakingTailRad(const EstimatorConfig& config) {
+  test::Noise quiet;
+  quiet.accel_sigma_m_s2 = 0.005;
+  quiet.gyro_sigma_rad_s = 1e-4;
+  auto samples = test::RestMoveRest(400, 4, 2, 3, Eigen::Vector3d(1.0, 0.0, 0.0), quiet);
+  constexpr double kTailStart_s = 6.0, kTail_s = 0.35, kTailForce_m_s2 = 0.04;
+  for (auto& s : samples) {
+    const double u = (NsToS(s.t_ns) - kTailStart_s) / kTail_s;
+    if (u >= 0.0 && u < 1.0) s.accel_m_s2.x() -= kTailForce_m_s2 * (1.0 - u);
+  }
+  DeviceEstimator e(config);
+  double worst = 0.0, stop_s = -1.0;
+  for (const auto& s : samples) {
+    e.Step(s);
+    const double t = NsToS(s.t_ns);
+    if (t > 5.0 && stop_s < 0.0 && e.pose().still) stop_s = t;
+    if (stop_s > 0.0 && t < stop_s + 1.0) {
+      const Eigen::Vector3d up = e.pose().q_nav_body.conjugate() * Eigen::Vector3d::UnitZ();
+      worst = std::max(worst, std::atan2(up.head<2>().norm(), up.z()));
+    }
+  }
+  return worst;
+}
+
+TEST(Estimator, TheBrakingTailAtAStopIsNotTakenForATilt) {
+  EstimatorConfig held;
+  EstimatorConfig chasing;
+  chasing.attitude.relevel_hold_s = 0.0;
+  const double with_hold = TiltAfterABrakingTailRad(held);
+  const double without = TiltAfterABrakingTailRad(chasing);
+  // Measured: 0.08 mrad held (the alignment's own noise), 0.40 mrad levelled to the tail.
+  EXPECT_LT(with_hold, 0.15e-3);
+  EXPECT_LT(with_hold, 0.25 * without);
+}
+
 TEST(Estimator, DriftAgeGrowsDuringMotionAndResetsAtRest) {
   DeviceEstimator e;
   const Trace r =

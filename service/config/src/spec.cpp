@@ -309,6 +309,10 @@ std::vector<Entry> MakeEntries() {
            AtLeast(0), "s",
            "While still, time constant with which roll and pitch are pulled toward gravity (0: "
            "reset at once)."),
+      Real("attitude.relevel_hold_s", kAttitude, &AttitudeConfig::relevel_hold_s,
+           Between(0.0, 10.0), "s",
+           "After a stop, roll and pitch are left to the gyro this long before the pull toward "
+           "gravity starts."),
       Real("attitude.tilt_lowpass_time_constant_s", kAttitude,
            &AttitudeConfig::tilt_lowpass_time_constant_s, AtLeast(0), "s",
            "During motion, time constant of the accelerometer low-pass in a gyro-stabilised "

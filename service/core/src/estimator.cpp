@@ -477,12 +477,14 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
       }
       // Zero-velocity update: velocity zero, position held, attitude by gyro plus re-levelling.
       q_int = PropagateBodyRate(q_int, 0.5 * (w_prev + s.gyro_rad_s) - bias.gyro_body_rad_s, dt);
-      Relevel(dt);
+      const double still_s = NsToS(s.t_ns - rest_start_ns);
+      // The stillness window cannot see the tail of a smooth deceleration: the first part of a
+      // rest carries force that is no tilt, and levelling to it would add one.
+      if (still_s >= config.attitude.relevel_hold_s) Relevel(dt);
       rest.Push(s);
       ++rest_pushes_since_bias;
       rest_force_sum += s.accel_m_s2;
       ++rest_force_n;
-      const double still_s = NsToS(s.t_ns - rest_start_ns);
       if (!rest_compared && still_s >= config.attitude.rest_compare_s &&
           rest.size() >= kMinRestSamples) {
         CompareRest(s.t_ns);

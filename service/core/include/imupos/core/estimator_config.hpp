@@ -91,6 +91,9 @@ struct BiasConfig {
 struct AttitudeConfig {
   // While still, pull roll and pitch toward gravity with this time constant (0: hard reset).
   double relevel_time_constant_s = 0.5;
+  // After a stop, roll and pitch are left to the gyro for this long before re-levelling starts:
+  // the window test cannot see the tail of a smooth deceleration, and its force is no tilt.
+  double relevel_hold_s = 0.15;
   // During motion the published tilt follows a low-pass of the accelerometer in a
   // gyro-stabilised frame with this time constant (0 switches it off). Position never uses it.
   double tilt_lowpass_time_constant_s = 5.0;
