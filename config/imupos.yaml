@@ -183,20 +183,28 @@ alignment:
   rest_s: 1.0
 
 # -------------------------------------------------------------------------------------------------
-# Bias: at each rest, the median of the last median_window still samples (the paper's N) gives the
-# zero biases of the accelerometer and the gyro. At rest in one attitude, a horizontal accelerometer
+# Bias: at each rest, the last median_window still samples (the paper's N) give the zero biases of the
+# accelerometer and the gyro, by their median (the paper) or a clipped mean (the default). At rest in one attitude, a horizontal accelerometer
 # bias cannot be told apart from a roll/pitch error; only the component along gravity is cleanly
 # observable. The bias taken in the navigation frame at rest is an "apparent acceleration" offset,
 # right for short moves without large rotation. A residual bias b gives 1/2 * b * t^2 of position
 # error: 0.01 m/s^2 gives 0.5 m after 10 s, which is why every pose says how long it has been since
 # the last rest.
 bias:
-  # Number of most recent still samples whose median gives the biases (the paper's N).
+  # Number of most recent still samples that give the biases (the paper's N).
   # The paper gives no value. 2048 samples is 2 s at 1 kHz: on BROAD and the simulated sensors it
   # beat 1024 (noise) and 4096 (a consumer gyro's bias moves within the window); see
   # docs/accuracy.md.
   # Unit: samples. Range: [1, 1000000].
   median_window: 2048
+
+  # How a rest's samples give the biases: clipped_mean (the mean of the samples within 4 robust
+  # spreads of the median) or median (the seed paper's).
+  # A sensor's output is quantised, and so is the median of its samples: a phone gyro's step is
+  # 0.06 deg/s, and a median can be off by half of it. The mean of the samples near the median is
+  # not tied to the step and ignores the same spikes the median does.
+  # Range: clipped_mean | median.
+  estimator: clipped_mean
 
   # A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted for a
   # bias.

@@ -77,16 +77,16 @@ TEST_P(ScenarioAccuracy, WithinBounds) {
 // Measured on seed 7; bound = measured x 1.5. "> paper" marks a bound looser than the paper.
 const Bounds kBounds[] = {
   // scenario              sensor     moved  other  final  angle  rotation
-  {"forward_1m",         "stim300", 0.0018, 0.021, 0.006, 0.13,  0.099},   // angle > paper
-  {"forward_back_1m",    "stim300", 0.0047, 0.021, 0.005, 0.14,  0.099},   // angle > paper
-  {"diagonal_return_1m", "stim300", 0.021, 0.003, 0.005, 0.14,  0.087},   // angle > paper
-  {"vertical_circle",    "stim300", 0.065, 0.0047, 0.065, 0.21,  0.26},   // angle, rotation > paper
-  {"angular_vertical",   "stim300", 0.0,   0.11,  0.065, 0.15,  0.24},   // angle, rotation > paper
-  {"forward_1m",         "bmi",     0.047, 0.047, 0.035, 2.7,   0.19},   // angle > paper
-  {"forward_back_1m",    "bmi",     0.077, 0.056, 0.028, 2.8,   0.29},   // angle > paper
-  {"diagonal_return_1m", "bmi",     0.078, 0.021, 0.028, 2.8,   0.28},   // moved, angle > paper
-  {"vertical_circle",    "bmi",     0.16,  0.24,  0.18,  2.8,   0.32},   // angle > paper
-  {"angular_vertical",   "bmi",     0.0,   7.6,   6.4,   3,     0.93},   // other, final, angle > paper
+  {"forward_1m",         "stim300", 0.011, 0.017, 0.0053, 0.14,  0.098},   // angle > paper
+  {"forward_back_1m",    "stim300", 0.011, 0.017, 0.005, 0.14,  0.098},   // angle > paper
+  {"diagonal_return_1m", "stim300", 0.017, 0.0054, 0.0051, 0.14,  0.087},   // angle > paper
+  {"vertical_circle",    "stim300", 0.043, 0.037, 0.044, 0.21,  0.12},   // angle, rotation > paper
+  {"angular_vertical",   "stim300", 0.0,   0.089, 0.061, 0.15,  0.22},   // angle, rotation > paper
+  {"forward_1m",         "bmi",     0.016, 0.025, 0.03,  2.7,   0.17},   // angle > paper
+  {"forward_back_1m",    "bmi",     0.026, 0.035, 0.021, 2.7,   0.17},   // angle > paper
+  {"diagonal_return_1m", "bmi",     0.033, 0.026, 0.02,  2.7,   0.15},   // angle > paper
+  {"vertical_circle",    "bmi",     0.065, 0.07,  0.053, 2.8,   0.14},   // angle > paper
+  {"angular_vertical",   "bmi",     0.0,   8.4,   6.2,   3,     0.69},   // other, final, angle > paper
 };
 // clang-format on
 INSTANTIATE_TEST_SUITE_P(Paper, ScenarioAccuracy, ::testing::ValuesIn(kBounds), Name);

@@ -22,7 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0x69900667cb877818ULL;  // relevel hold 0.15 s
+constexpr std::uint64_t kExpectedChecksum = 0xd2e4179f7662a1f2ULL;  // clipped-mean biases
 
 class Fnv1a {
  public:

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "imupos/core/bias.hpp"
 
 namespace imupos::core {
@@ -51,6 +54,35 @@ TEST(RestBuffer, EvenCountMedianAveragesTheMiddlePair) {
   RestStats st;
   ASSERT_TRUE(b.Compute(1000, 16, &st));
   EXPECT_DOUBLE_EQ(st.accel_median.x(), 7.5);
+}
+
+TEST(RestBuffer, ClippedMeanIgnoresASpikeAsTheMedianDoes) {
+  RestBuffer b(64);
+  for (int i = 0; i < 20; ++i) b.Push(Sample(i, i == 7 ? 100.0 : 1.0 + 0.01 * (i % 3), 0.5));
+  RestStats st;
+  ASSERT_TRUE(b.Compute(1000, 16, &st));
+  // The 19 samples without the spike: 1.00 x7, 1.01 x6, 1.02 x6.
+  EXPECT_NEAR(st.accel_clipped_mean.x(), (7 * 1.00 + 6 * 1.01 + 6 * 1.02) / 19.0, 1e-12);
+  EXPECT_DOUBLE_EQ(st.gyro_clipped_mean.z(), 0.5);  // all samples equal: spread 0
+}
+
+TEST(RestBuffer, ClippedMeanOfQuantisedSamplesIsFinerThanTheirStep) {
+  // A phone gyro's output step (1/16.4 deg/s), noise of about 3.7 steps, a true rate of 0.3
+  // steps: the median can only land on a step or halfway between two.
+  constexpr double kStep = 1.0e-3, kTrue = 0.3e-3, kSigma = 3.7e-3;
+  RestBuffer b(2048);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, kSigma);
+  for (int i = 0; i < 2048; ++i) {
+    b.Push(Sample(i, 0.0, kStep * std::round((kTrue + noise(rng)) / kStep)));
+  }
+  RestStats st;
+  ASSERT_TRUE(b.Compute(1 << 20, 16, &st));
+  const double median_steps = st.gyro_median.z() / kStep;
+  EXPECT_DOUBLE_EQ(2.0 * median_steps, std::round(2.0 * median_steps));
+  // Standard error of the mean: 3.7e-3 / sqrt(2048) = 0.08e-3.
+  EXPECT_NEAR(st.gyro_clipped_mean.z(), kTrue, 0.25e-3);
+  EXPECT_LT(std::fabs(st.gyro_clipped_mean.z() - kTrue), std::fabs(st.gyro_median.z() - kTrue));
 }
 
 }  // namespace

@@ -204,6 +204,7 @@ constexpr auto kService = [](auto& config) -> auto& { return config.service; };
 using core::AlignmentConfig;
 using core::AttitudeConfig;
 using core::BiasConfig;
+using core::BiasEstimatorKind;
 using core::DetectorKind;
 using core::GateConfig;
 using core::IntegrationConfig;
@@ -298,8 +299,13 @@ std::vector<Entry> MakeEntries() {
       // --- bias: taken at each rest ---
       Integer("bias.median_window", kBias, &BiasConfig::median_window, Between(1, 1000000),
               "samples",
-              "Number of most recent still samples whose median gives the biases (the paper's "
-              "N)."),
+              "Number of most recent still samples that give the biases (the paper's N)."),
+      Choice("bias.estimator", kBias, &BiasConfig::estimator,
+             std::vector<std::pair<std::string, BiasEstimatorKind>>{
+                 {core::ToString(BiasEstimatorKind::kClippedMean), BiasEstimatorKind::kClippedMean},
+                 {core::ToString(BiasEstimatorKind::kMedian), BiasEstimatorKind::kMedian}},
+             "How a rest's samples give the biases: clipped_mean (the mean of the samples within "
+             "4 robust spreads of the median) or median (the seed paper's)."),
       Real("bias.max_spread_ratio", kBias, &BiasConfig::max_spread_ratio, Above(0), "",
            "A rest whose robust spread exceeds this multiple of the first-rest noise is not "
            "trusted for a bias."),

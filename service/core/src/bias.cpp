@@ -52,13 +52,27 @@ bool RestBuffer::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
     const double median = MedianOf(n);
     for (std::size_t i = 0; i < n; ++i) scratch_[i] = std::fabs(column_[i] - median);
     const double spread = 1.4826 * MedianOf(n);
+    // A spread of 0 means more than half the samples share one quantisation step; the standard
+    // deviation then says how far the rest reach.
+    const double clip = kClipSpreads * (spread > 0.0 ? spread : sd);
+    double kept_sum = 0.0;
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::fabs(column_[i] - median) <= clip) {
+        kept_sum += column_[i];
+        ++kept;
+      }
+    }
+    const double clipped_mean = kept > 0 ? kept_sum / static_cast<double>(kept) : median;
     if (channel < 3) {
       s.accel_median[axis] = median;
+      s.accel_clipped_mean[axis] = clipped_mean;
       s.accel_spread[axis] = spread;
       s.accel_mean[axis] = mean;
       s.accel_std[axis] = sd;
     } else {
       s.gyro_median[axis] = median;
+      s.gyro_clipped_mean[axis] = clipped_mean;
       s.gyro_spread[axis] = spread;
       s.gyro_std[axis] = sd;
     }

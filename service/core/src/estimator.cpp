@@ -87,6 +87,15 @@ class DeviceEstimator::Impl {
     hist_head = (hist_head + 1) % history.size();
     if (hist_count < history.size()) ++hist_count;
   }
+  // The rest's centre value per axis, by the configured estimator (bias.estimator).
+  const Eigen::Vector3d& GyroBias(const RestStats& st) const noexcept {
+    return config.bias.estimator == BiasEstimatorKind::kMedian ? st.gyro_median
+                                                               : st.gyro_clipped_mean;
+  }
+  const Eigen::Vector3d& AccelCentre(const RestStats& st) const noexcept {
+    return config.bias.estimator == BiasEstimatorKind::kMedian ? st.accel_median
+                                                               : st.accel_clipped_mean;
+  }
   Eigen::Vector3d ReferenceForceNav() const noexcept {
     return Eigen::Vector3d(0.0, 0.0, gravity) + bias.accel_nav_m_s2;
   }
@@ -232,8 +241,8 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
     history[(hist_head + history.size() - 1 - i) % history.size()].q_before = q_int;
   }
   // The alignment rest gives the first biases.
-  bias.gyro_body_rad_s = st.gyro_median;
-  bias.accel_nav_m_s2 = q_int * st.accel_median - Eigen::Vector3d(0.0, 0.0, gravity);
+  bias.gyro_body_rad_s = GyroBias(st);
+  bias.accel_nav_m_s2 = q_int * AccelCentre(st) - Eigen::Vector3d(0.0, 0.0, gravity);
   bias.accel_spread_m_s2 = st.accel_spread;
   bias.gyro_spread_rad_s = st.gyro_spread;
   bias.gravity_m_s2 = gravity;
@@ -290,10 +299,10 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
   rest_pushes_since_bias = 0;
   rest_has_median = true;
   if (!RecordRestEstimate(st)) return false;
-  bias.gyro_body_rad_s = st.gyro_median;
+  bias.gyro_body_rad_s = GyroBias(st);
   // The paper's zero bias in the nav frame: the whole rest specific force less g, taken with
   // the attitude the motion will start from.
-  bias.accel_nav_m_s2 = q_int * st.accel_median - Eigen::Vector3d(0.0, 0.0, gravity);
+  bias.accel_nav_m_s2 = q_int * AccelCentre(st) - Eigen::Vector3d(0.0, 0.0, gravity);
   detector.SetGyroBias(bias.gyro_body_rad_s);
   return true;
 }

@@ -31,6 +31,16 @@ const char* ToString(MotionState state) {
   return "unknown";
 }
 
+const char* ToString(BiasEstimatorKind kind) {
+  switch (kind) {
+    case BiasEstimatorKind::kClippedMean:
+      return "clipped_mean";
+    case BiasEstimatorKind::kMedian:
+      return "median";
+  }
+  return "unknown";
+}
+
 const char* ToString(DetectorKind kind) {
   switch (kind) {
     case DetectorKind::kStatistical:

@@ -11,11 +11,19 @@
 
 namespace imupos::core {
 
+// Samples further than this many robust spreads from the median are left out of the clipped
+// mean: Gaussian noise reaches it once in 16000 samples, a tap or a spike far more often.
+inline constexpr double kClipSpreads = 4.0;
+
 struct RestStats {
   std::uint32_t count = 0;
   std::int64_t first_t_ns = 0, last_t_ns = 0;
   Eigen::Vector3d accel_median = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_median = Eigen::Vector3d::Zero();
+  // Mean of the samples within kClipSpreads spreads of the median: as robust to spikes, and not
+  // locked to the quantisation step as a median is.
+  Eigen::Vector3d accel_clipped_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_clipped_mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_spread = Eigen::Vector3d::Zero();  // 1.4826 * median absolute deviation
   Eigen::Vector3d gyro_spread = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();

@@ -13,6 +13,13 @@ enum class DetectorKind : std::uint8_t {
 };
 const char* ToString(DetectorKind kind);
 
+// How a rest's samples give the biases.
+enum class BiasEstimatorKind : std::uint8_t {
+  kClippedMean = 0,  // mean of the samples within kClipSpreads robust spreads of the median
+  kMedian,           // the seed paper's median
+};
+const char* ToString(BiasEstimatorKind kind);
+
 struct GateConfig {
   // Largest |component| accepted; beyond it the sensor saturated or the value is corrupt.
   double accel_range_m_s2 = 16.0 * 9.80665;                           // a 16 g accelerometer range
@@ -80,9 +87,12 @@ struct AlignmentConfig {
 };
 
 struct BiasConfig {
-  // The paper's N (it gives no value): the median over the last N still samples gives the
-  // biases. 2048 is 2 s at 1 kHz, 7 s at 286 Hz: long enough that the median's noise is small
-  // against a consumer part's bias instability, short enough to follow it.
+  // The median of a quantised signal is itself quantised (a phone gyro's step is 0.06 deg/s);
+  // the mean of the samples near the median is not, and keeps the median's immunity to spikes.
+  BiasEstimatorKind estimator = BiasEstimatorKind::kClippedMean;
+  // The paper's N (it gives no value): the last N still samples give the biases. 2048 is 2 s at 1
+  // kHz, 7 s at 286 Hz: long enough that the median's noise is small against a consumer part's bias
+  // instability, short enough to follow it.
   std::int32_t median_window = 2048;
   // A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted.
   double max_spread_ratio = 3.0;
