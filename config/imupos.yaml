@@ -228,6 +228,17 @@ attitude:
   # Unit: s. Range: [0, 10].
   relevel_hold_s: 0.15
 
+  # As a rest ages, the pull toward gravity slows from relevel_time_constant_s, at most to this time
+  # constant.
+  # A still device's level does not change, so the longer the rest the more of it the level may
+  # average (the constant grows with the rest's age, a running mean). It stops growing at
+  # sigma_a / (g * sigma_w) of the noise measured at the first rest, where the gyro's own noise
+  # walks the attitude faster than more averaging helps (2.3 s for a STIM300-class unit, 1.4 s for
+  # a phone-class one), and at this value, which bounds the lag behind a residual gyro bias's
+  # drift. Values below relevel_time_constant_s leave that constant in force.
+  # Unit: s. Range: >= 0.
+  relevel_max_time_constant_s: 10.0
+
   # During motion, time constant of the accelerometer low-pass in a gyro-stabilised frame that the
   # published tilt follows (0: off; position never uses it).
   # Aiding the tilt with the accelerometer during motion would leak the acceleration of the motion

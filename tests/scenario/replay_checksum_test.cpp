@@ -22,7 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0xd2e4179f7662a1f2ULL;  // clipped-mean biases
+constexpr std::uint64_t kExpectedChecksum = 0x102cd504937af4f1ULL;  // rest level averaged
 
 class Fnv1a {
  public:

@@ -141,6 +141,35 @@ TEST(Estimator, TheBrakingTailAtAStopIsNotTakenForATilt) {
   EXPECT_LT(with_hold, 0.25 * without);
 }
 
+// Largest tilt change of the published attitude between 5 s and 20 s into a rest.
+double TiltWanderInALongRestRad(const EstimatorConfig& config) {
+  DeviceEstimator e(config);
+  Eigen::Vector3d up_ref = Eigen::Vector3d::UnitZ();
+  double worst = 0.0;
+  // A quiet gyro against a phone-class accelerometer: the level may average over about 7 s.
+  test::Noise noise = test::MemsNoise(5);
+  noise.gyro_sigma_rad_s = 3e-4;
+  for (const auto& s : test::RestMoveRest(400, 20, 0, 0, Eigen::Vector3d::Zero(), noise)) {
+    e.Step(s);
+    const double t = NsToS(s.t_ns);
+    const Eigen::Vector3d up = e.pose().q_nav_body.conjugate() * Eigen::Vector3d::UnitZ();
+    if (t <= 5.0) up_ref = up;
+    if (t > 5.0) worst = std::max(worst, std::atan2(up.cross(up_ref).norm(), up.dot(up_ref)));
+  }
+  return worst;
+}
+
+TEST(Estimator, ALongRestAveragesItsLevelInsteadOfFollowingTheWindowNoise) {
+  EstimatorConfig averaging;  // the pull slows to sigma_a / (g sigma_w), about 7 s
+  EstimatorConfig fixed;
+  fixed.attitude.relevel_max_time_constant_s = 0.0;  // stays at relevel_time_constant_s (0.5 s)
+  const double wander_averaging = TiltWanderInALongRestRad(averaging);
+  const double wander_fixed = TiltWanderInALongRestRad(fixed);
+  // Window-mean noise through a first-order pull scales as 1/sqrt(time constant).
+  // Measured: 0.08 mrad against 0.45 mrad.
+  EXPECT_LT(wander_averaging, 0.4 * wander_fixed);
+}
+
 TEST(Estimator, DriftAgeGrowsDuringMotionAndResetsAtRest) {
   DeviceEstimator e;
   const Trace r =

@@ -319,6 +319,10 @@ std::vector<Entry> MakeEntries() {
            Between(0.0, 10.0), "s",
            "After a stop, roll and pitch are left to the gyro this long before the pull toward "
            "gravity starts."),
+      Real("attitude.relevel_max_time_constant_s", kAttitude,
+           &AttitudeConfig::relevel_max_time_constant_s, AtLeast(0), "s",
+           "As a rest ages, the pull toward gravity slows from relevel_time_constant_s, at most "
+           "to this time constant."),
       Real("attitude.tilt_lowpass_time_constant_s", kAttitude,
            &AttitudeConfig::tilt_lowpass_time_constant_s, AtLeast(0), "s",
            "During motion, time constant of the accelerometer low-pass in a gyro-stabilised "

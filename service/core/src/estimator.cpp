@@ -140,7 +140,8 @@ class DeviceEstimator::Impl {
   bool TakeBias(std::int64_t cutoff_ns) noexcept;
   void StartMotion(std::int64_t t_ns) noexcept;
   void EnterStill(std::int64_t t_ns) noexcept;
-  void Relevel(double dt_s) noexcept;
+  // Pulls roll and pitch toward the window's force; levelled_s: how long this rest has been.
+  void Relevel(double dt_s, double levelled_s) noexcept;
   void CompareRest(std::int64_t t_ns) noexcept;
   // During motion: has the window test said rest, with a constant horizontal force, for
   // steady_force_still_s? (A rest seen through a tilt error; see StillnessConfig.)
@@ -374,9 +375,20 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
   result.state_changed = true;
 }
 
-void DeviceEstimator::Impl::Relevel(double dt_s) noexcept {
+void DeviceEstimator::Impl::Relevel(double dt_s, double levelled_s) noexcept {
   const Eigen::Vector3d e = TiltError(q_int, detector.mean_accel());
-  const double tau = config.attitude.relevel_time_constant_s;
+  // The level of a device at rest does not change: as the rest ages, the pull averages over more
+  // of it (a running mean once levelled_s passes the base constant). It stops slowing where the
+  // gyro's own noise walks the attitude away faster than more averaging helps: a level filter
+  // with white accelerometer noise against a gyro random walk settles at a time constant of
+  // sigma_a / (g sigma_w) (per-sample sigmas at one rate; 2.3 s STIM300-class, 1.4 s
+  // phone-class). The configured maximum bounds the lag behind a residual gyro bias's drift.
+  double slowest_s = config.attitude.relevel_max_time_constant_s;
+  if (gyro_noise > 0.0 && gravity > 0.0) {
+    slowest_s = std::min(slowest_s, accel_noise / (gravity * gyro_noise));
+  }
+  const double tau =
+      std::max(config.attitude.relevel_time_constant_s, std::min(levelled_s, slowest_s));
   const double k = tau > 0.0 ? std::min(1.0, dt_s / tau) : 1.0;
   q_int = (RotationVectorToQuaternion(k * e) * q_int).normalized();
 }
@@ -489,7 +501,9 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
       const double still_s = NsToS(s.t_ns - rest_start_ns);
       // The stillness window cannot see the tail of a smooth deceleration: the first part of a
       // rest carries force that is no tilt, and levelling to it would add one.
-      if (still_s >= config.attitude.relevel_hold_s) Relevel(dt);
+      if (still_s >= config.attitude.relevel_hold_s) {
+        Relevel(dt, still_s - config.attitude.relevel_hold_s);
+      }
       rest.Push(s);
       ++rest_pushes_since_bias;
       rest_force_sum += s.accel_m_s2;

@@ -104,6 +104,9 @@ struct AttitudeConfig {
   // After a stop, roll and pitch are left to the gyro for this long before re-levelling starts:
   // the window test cannot see the tail of a smooth deceleration, and its force is no tilt.
   double relevel_hold_s = 0.15;
+  // As a rest ages the pull slows (a running mean of the rest's level) until the gyro's measured
+  // noise would walk the attitude faster than averaging helps, and never beyond this constant.
+  double relevel_max_time_constant_s = 10.0;
   // During motion the published tilt follows a low-pass of the accelerometer in a
   // gyro-stabilised frame with this time constant (0 switches it off). Position never uses it.
   double tilt_lowpass_time_constant_s = 5.0;
