@@ -192,11 +192,11 @@ alignment:
 # the last rest.
 bias:
   # Number of most recent still samples that give the biases (the paper's N).
-  # The paper gives no value. 2048 samples is 2 s at 1 kHz: on BROAD and the simulated sensors it
-  # beat 1024 (noise) and 4096 (a consumer gyro's bias moves within the window); see
-  # docs/accuracy.md.
+  # The paper gives no value. 4096 samples is 4 s at 1 kHz, 14 s at 286 Hz: with the clipped mean
+  # it beat 2048 on both BROAD trials at 2, 3 and 5 s and on the simulated circle (the bias
+  # estimate's noise), and a consumer gyro's bias hardly moves in that time; see docs/estimator.md.
   # Unit: samples. Range: [1, 1000000].
-  median_window: 2048
+  median_window: 4096
 
   # How a rest's samples give the biases: clipped_mean (the mean of the samples within 4 robust
   # spreads of the median) or median (the seed paper's).

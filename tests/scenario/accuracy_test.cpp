@@ -77,16 +77,16 @@ TEST_P(ScenarioAccuracy, WithinBounds) {
 // Measured on seed 7; bound = measured x 1.5. "> paper" marks a bound looser than the paper.
 const Bounds kBounds[] = {
   // scenario              sensor     moved  other  final  angle  rotation
-  {"forward_1m",         "stim300", 0.011, 0.017, 0.0053, 0.13,  0.092},   // angle > paper
-  {"forward_back_1m",    "stim300", 0.011, 0.017, 0.0056, 0.13,  0.092},   // angle > paper
-  {"diagonal_return_1m", "stim300", 0.017, 0.0054, 0.0056, 0.13,  0.08},   // angle > paper
-  {"vertical_circle",    "stim300", 0.043, 0.037, 0.044, 0.14,  0.059},   // angle > paper
-  {"angular_vertical",   "stim300", 0.0,   0.087, 0.063, 0.13,  0.22},   // angle, rotation > paper
-  {"forward_1m",         "bmi",     0.016, 0.025, 0.03,  2.7,   0.16},   // angle > paper
-  {"forward_back_1m",    "bmi",     0.025, 0.033, 0.021, 2.7,   0.16},   // angle > paper
-  {"diagonal_return_1m", "bmi",     0.031, 0.026, 0.02,  2.7,   0.15},   // angle > paper
-  {"vertical_circle",    "bmi",     0.065, 0.07,  0.053, 2.7,   0.13},   // angle > paper
-  {"angular_vertical",   "bmi",     0.0,   8.4,   6.2,   3,     0.68},   // other, final, angle > paper
+  {"forward_1m",         "stim300", 0.014, 0.0075, 0.0059, 0.13,  0.094},   // angle > paper
+  {"forward_back_1m",    "stim300", 0.014, 0.011, 0.006, 0.13,  0.094},   // angle > paper
+  {"diagonal_return_1m", "stim300", 0.015, 0.0053, 0.0065, 0.14,  0.086},   // angle > paper
+  {"vertical_circle",    "stim300", 0.031, 0.063, 0.026, 0.15,  0.07},   // angle > paper
+  {"angular_vertical",   "stim300", 0.0,   0.075, 0.059, 0.14,  0.2},   // angle, rotation > paper
+  {"forward_1m",         "bmi",     0.024, 0.023, 0.028, 2.7,   0.17},   // angle > paper
+  {"forward_back_1m",    "bmi",     0.029, 0.033, 0.022, 2.7,   0.17},   // angle > paper
+  {"diagonal_return_1m", "bmi",     0.03,  0.033, 0.021, 2.7,   0.16},   // angle > paper
+  {"vertical_circle",    "bmi",     0.034, 0.14,  0.032, 2.7,   0.15},   // angle > paper
+  {"angular_vertical",   "bmi",     0.0,   8.9,   6,     3.1,   0.57},   // other, final, angle > paper
 };
 // clang-format on
 INSTANTIATE_TEST_SUITE_P(Paper, ScenarioAccuracy, ::testing::ValuesIn(kBounds), Name);

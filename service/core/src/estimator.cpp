@@ -512,8 +512,13 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
           rest.size() >= kMinRestSamples) {
         CompareRest(s.t_ns);
       }
+      // A new estimate each time the rest has as many new samples as the last estimate had (its
+      // window doubles), then every N: a long window must not leave the published bias at the
+      // alignment's one second for a whole N.
       const std::size_t refresh = std::max<std::size_t>(
-          static_cast<std::size_t>(config.bias.median_window), kMinRestSamples);
+          kMinRestSamples,
+          std::min<std::size_t>(static_cast<std::size_t>(config.bias.median_window),
+                                bias.sample_count));
       if (still_s >= config.stillness.t_stop_max_s &&
           (!rest_has_median || rest_pushes_since_bias >= refresh)) {
         const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
