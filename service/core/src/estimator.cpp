@@ -73,7 +73,7 @@ class DeviceEstimator::Impl {
     g_lowpass.setZero();
     tilt_corr.setZero();
     rest_compared = true;
-    rest_has_median = false;
+    rest_has_estimate = false;
     last_motion_s = 0.0;
     q_rest_entry.setIdentity();
   }
@@ -140,7 +140,8 @@ class DeviceEstimator::Impl {
   bool TakeBias(std::int64_t cutoff_ns) noexcept;
   void StartMotion(std::int64_t t_ns) noexcept;
   void EnterStill(std::int64_t t_ns) noexcept;
-  // Pulls roll and pitch toward the window's force; levelled_s: how long this rest has been.
+  // Pulls roll and pitch toward the window's force; levelled_s: how long this rest has been
+  // levelled (its age less the hold after a stop).
   void Relevel(double dt_s, double levelled_s) noexcept;
   void CompareRest(std::int64_t t_ns) noexcept;
   // During motion: has the window test said rest, with a constant horizontal force, for
@@ -214,9 +215,9 @@ class DeviceEstimator::Impl {
   Eigen::Vector3d rest_force_sum = Eigen::Vector3d::Zero();  // body force summed over this rest
   std::size_t rest_force_n = 0;
   Eigen::Quaterniond q_rest_entry = Eigen::Quaterniond::Identity();  // attitude at the stop
-  bool rest_compared = true;     // this rest's tilt comparison is done (or not wanted)
-  bool rest_has_median = false;  // a median estimate was taken in this rest
-  double last_motion_s = 0.0;    // duration of the motion that ended at this rest
+  bool rest_compared = true;       // this rest's tilt comparison is done (or not wanted)
+  bool rest_has_estimate = false;  // a bias estimate was taken in this rest
+  double last_motion_s = 0.0;      // duration of the motion that ended at this rest
   StepResult result;
 };
 
@@ -261,7 +262,7 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
   rest_pushes_since_bias = 0;
   rest_force_sum.setZero();
   rest_force_n = 0;
-  rest_has_median = true;  // the alignment rest's medians are the first estimate
+  rest_has_estimate = true;  // the alignment rest gives the first estimate
   v.setZero();
   result.aligned_now = true;
   result.bias_updated = true;
@@ -298,7 +299,7 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
   RestStats st;
   if (!rest.Compute(cutoff_ns, kMinRestSamples, &st)) return false;
   rest_pushes_since_bias = 0;
-  rest_has_median = true;
+  rest_has_estimate = true;
   if (!RecordRestEstimate(st)) return false;
   bias.gyro_body_rad_s = GyroBias(st);
   // The paper's zero bias in the nav frame: the whole rest specific force less g, taken with
@@ -361,7 +362,7 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
   // The tilt the motion left is measured once the rest's mean is good (CompareRest).
   q_rest_entry = q_int;
   rest_compared = false;
-  rest_has_median = false;
+  rest_has_estimate = false;
   v.setZero();
   a_prev.setZero();
   state = MotionState::kStill;
@@ -412,8 +413,8 @@ void DeviceEstimator::Impl::CompareRest(std::int64_t t_ns) noexcept {
             : tilt_drift_rate_rad_s + kDriftGain * (rate - tilt_drift_rate_rad_s);
     if (config.attitude.learn_motion_tilt_drift) drift_rate_nav += kDriftGain * e / last_motion_s;
   }
-  // The nav-frame offset that goes with this rest, published as an estimate like the medians:
-  // the vertical remainder of its mean force. A rest too short for the median at t_stop_max
+  // The nav-frame offset that goes with this rest, published as an estimate like the rest biases:
+  // the vertical remainder of its mean force. A rest too short for the bias at t_stop_max
   // still starts the next motion with its own gravity, not the last long rest's.
   if (RecordRestEstimate(st)) {
     bias.accel_nav_m_s2 = Eigen::Vector3d(0.0, 0.0, f_mean.norm() - gravity);
@@ -520,7 +521,7 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
           std::min<std::size_t>(static_cast<std::size_t>(config.bias.median_window),
                                 bias.sample_count));
       if (still_s >= config.stillness.t_stop_max_s &&
-          (!rest_has_median || rest_pushes_since_bias >= refresh)) {
+          (!rest_has_estimate || rest_pushes_since_bias >= refresh)) {
         const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
         TakeBias(s.t_ns - lag_ns);
       }
