@@ -170,6 +170,29 @@ TEST(Estimator, ALongRestAveragesItsLevelInsteadOfFollowingTheWindowNoise) {
   EXPECT_LT(wander_averaging, 0.4 * wander_fixed);
 }
 
+TEST(Estimator, ThePapersMedianBiasIsSelectableAndSnapsToTheQuantisationStep) {
+  // A quantised gyro (1 mrad/s steps, noise 3.7 steps, true z rate 0.3 steps) at rest for 10 s.
+  constexpr double kStep = 1e-3, kTrueZ = 0.3e-3;
+  test::Noise noise;
+  noise.accel_sigma_m_s2 = 0.02;
+  noise.gyro_sigma_rad_s = 3.7e-3;
+  noise.gyro_bias_rad_s = Eigen::Vector3d(0.0, 0.0, kTrueZ);
+  auto samples = test::RestMoveRest(400, 10, 0, 0, Eigen::Vector3d::Zero(), noise);
+  for (auto& s : samples) {
+    for (int i = 0; i < 3; ++i) s.gyro_rad_s[i] = kStep * std::round(s.gyro_rad_s[i] / kStep);
+  }
+  EstimatorConfig paper;
+  paper.bias.estimator = BiasEstimatorKind::kMedian;
+  DeviceEstimator with_median(paper), with_clipped_mean;
+  Replay(with_median, samples);
+  Replay(with_clipped_mean, samples);
+  const double median_z = with_median.bias().gyro_body_rad_s.z();
+  const double clipped_z = with_clipped_mean.bias().gyro_body_rad_s.z();
+  EXPECT_DOUBLE_EQ(2.0 * median_z / kStep, std::round(2.0 * median_z / kStep));  // on the grid
+  EXPECT_NEAR(clipped_z, kTrueZ, 0.25e-3);  // standard error about 0.07e-3 over 3000 samples
+  EXPECT_LT(std::abs(clipped_z - kTrueZ), std::abs(median_z - kTrueZ));
+}
+
 TEST(Estimator, DriftAgeGrowsDuringMotionAndResetsAtRest) {
   DeviceEstimator e;
   const Trace r =
