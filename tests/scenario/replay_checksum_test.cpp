@@ -22,7 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0xcffc9824bf5c4642ULL;  // median window 4096, estimates doubling
+constexpr std::uint64_t kExpectedChecksum = 0xcffc9824bf5c4642ULL;  // bias window 4096
 
 class Fnv1a {
  public:

@@ -46,6 +46,7 @@ class DeviceEstimator::Impl {
     ever_aligned = false;
     accel_noise = gyro_noise = 0.0;
     gravity = 0.0;
+    relevel_slowest_s = config.attitude.relevel_max_time_constant_s;
     ClearMotionState();
     p.setZero();
     q_int.setIdentity();
@@ -197,6 +198,7 @@ class DeviceEstimator::Impl {
   StillnessInfo still_info;
   bool ever_aligned = false;
   double accel_noise = 0.0, gyro_noise = 0.0, gravity = 0.0;
+  double relevel_slowest_s = 0.0;  // the slowest re-levelling time constant (set at alignment)
 
   MotionState state = MotionState::kUnaligned;
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
@@ -233,6 +235,14 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
     accel_noise = std::sqrt(st.accel_std.squaredNorm() / 3.0);
     gyro_noise = std::sqrt(st.gyro_std.squaredNorm() / 3.0);
     gravity = st.accel_mean.norm();
+    // Where the level of a rest stops averaging (see Relevel): a level filter with white
+    // accelerometer noise against a gyro random walk settles at a time constant of
+    // sigma_a / (g sigma_w) (per-sample sigmas at one rate; 2.3 s STIM300-class, 1.4 s
+    // phone-class). The configured maximum bounds the lag behind a residual gyro bias's drift.
+    relevel_slowest_s = config.attitude.relevel_max_time_constant_s;
+    if (gyro_noise > 0.0 && gravity > 0.0) {
+      relevel_slowest_s = std::min(relevel_slowest_s, accel_noise / (gravity * gyro_noise));
+    }
     detector.SetNoise(
         accel_noise, gyro_noise, gravity,
         rest.GyroBlockMeanStd(static_cast<std::int64_t>(config.stillness.window_s * kNsPerS)));
@@ -379,17 +389,10 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
 void DeviceEstimator::Impl::Relevel(double dt_s, double levelled_s) noexcept {
   const Eigen::Vector3d e = TiltError(q_int, detector.mean_accel());
   // The level of a device at rest does not change: as the rest ages, the pull averages over more
-  // of it (a running mean once levelled_s passes the base constant). It stops slowing where the
-  // gyro's own noise walks the attitude away faster than more averaging helps: a level filter
-  // with white accelerometer noise against a gyro random walk settles at a time constant of
-  // sigma_a / (g sigma_w) (per-sample sigmas at one rate; 2.3 s STIM300-class, 1.4 s
-  // phone-class). The configured maximum bounds the lag behind a residual gyro bias's drift.
-  double slowest_s = config.attitude.relevel_max_time_constant_s;
-  if (gyro_noise > 0.0 && gravity > 0.0) {
-    slowest_s = std::min(slowest_s, accel_noise / (gravity * gyro_noise));
-  }
+  // of it (a running mean once levelled_s passes the base constant), until relevel_slowest_s,
+  // where the gyro's own noise walks the attitude away faster than more averaging helps.
   const double tau =
-      std::max(config.attitude.relevel_time_constant_s, std::min(levelled_s, slowest_s));
+      std::max(config.attitude.relevel_time_constant_s, std::min(levelled_s, relevel_slowest_s));
   const double k = tau > 0.0 ? std::min(1.0, dt_s / tau) : 1.0;
   q_int = (RotationVectorToQuaternion(k * e) * q_int).normalized();
 }
