@@ -246,12 +246,24 @@ attitude:
   # Unit: s. Range: >= 0.
   tilt_lowpass_time_constant_s: 5.0
 
-  # The published tilt may move away from the gyro attitude at most this fast.
-  # Or twice the tilt drift rate measured at this device's stops (gravity mismatch over motion
-  # time), if that is larger. A gyro's tilt drift is slow (BROAD: about 0.05-0.2 deg/s during
-  # motion), while a smooth move's sustained acceleration would otherwise leak into the low-pass.
+  # During motion, the published tilt may move away from the gyro attitude as fast as the gyro's
+  # tilt can drift: the standard error of its bias plus this fraction of the angular rate
+  # (scale-factor and axis-misalignment error).
+  # Or the tilt drift rate measured at this device's stops (gravity mismatch over motion time), or
+  # tilt_correction_max_rate_rad_s, if either is larger. A smooth move's sustained acceleration
+  # would otherwise leak into the low-pass: a translation without rotation leaves only the bias
+  # term (about 2e-5 rad/s for a STIM300-class gyro after a 4 s rest), while a hand-held
+  # rotation allows more. 0.005 is the low end of the consumer MEMS class (scale-factor error
+  # 0.5-1 %, cross-axis sensitivity about 1 %): on BROAD 0.01 did as well, and on the simulated
+  # +-45 deg swing of a phone-class unit it let more of the swing's accelerometer bias into the
+  # tilt. A tactical-grade unit may set 0.001.
+  # Range: [0, 1].
+  gyro_rate_error_fraction: 0.005
+
+  # The published tilt may always move away from the gyro attitude at least this fast.
+  # A floor under the rate above; 0: none.
   # Unit: rad/s. Range: >= 0.
-  tilt_correction_max_rate_rad_s: 0.0002
+  tilt_correction_max_rate_rad_s: 0.0
 
   # Learn the tilt drift seen over a motion (the gravity mismatch at the next rest over the motion's
   # duration) and remove it during later motions.

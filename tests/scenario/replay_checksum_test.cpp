@@ -22,7 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0xcffc9824bf5c4642ULL;  // bias window 4096
+constexpr std::uint64_t kExpectedChecksum = 0x696ae2d34df5a5ebULL;  // tilt rate bound
 
 class Fnv1a {
  public:

@@ -193,6 +193,68 @@ TEST(Estimator, ThePapersMedianBiasIsSelectableAndSnapsToTheQuantisationStep) {
   EXPECT_LT(std::abs(clipped_z - kTrueZ), std::abs(median_z - kTrueZ));
 }
 
+// Largest tilt of the published attitude during motion (after 5 s), against level (the truth).
+double PublishedTiltInMotionRad(const EstimatorConfig& config,
+                                const std::vector<ImuSample>& samples) {
+  DeviceEstimator e(config);
+  double worst = 0.0;
+  for (const auto& s : samples) {
+    e.Step(s);
+    if (NsToS(s.t_ns) <= 5.0 || e.pose().still) continue;
+    const Eigen::Vector3d up = e.pose().q_nav_body.conjugate() * Eigen::Vector3d::UnitZ();
+    worst = std::max(worst, std::atan2(up.head<2>().norm(), up.z()));
+  }
+  return worst;
+}
+
+// The correction as it was before it knew the gyro: a fixed 0.2 mrad/s whatever the motion.
+EstimatorConfig FixedTiltCorrectionRate() {
+  EstimatorConfig c;
+  c.attitude.gyro_rate_error_fraction = 0.0;
+  c.attitude.tilt_correction_max_rate_rad_s = 2e-4;
+  return c;
+}
+
+EstimatorConfig GyroOnlyTilt() {
+  EstimatorConfig c;
+  c.attitude.tilt_lowpass_time_constant_s = 0.0;
+  return c;
+}
+
+TEST(Estimator, ASmoothTranslationDoesNotLeakIntoThePublishedTilt) {
+  // A level 1 m move in 3 s with a quiet gyro: the gyro attitude cannot have tilted beyond its
+  // bias's standard error times 3 s, so the low-passed acceleration must not be taken for a tilt.
+  test::Noise quiet;
+  quiet.accel_sigma_m_s2 = 0.005;
+  quiet.gyro_sigma_rad_s = 5e-4;
+  const auto samples = test::RestMoveRest(400, 5, 3, 3, Eigen::Vector3d(1, 0, 0), quiet);
+  const double bounded = PublishedTiltInMotionRad(EstimatorConfig{}, samples);
+  const double fixed = PublishedTiltInMotionRad(FixedTiltCorrectionRate(), samples);
+  const double gyro_only = PublishedTiltInMotionRad(GyroOnlyTilt(), samples);
+  // Measured: 0.176 mrad, 0.163 mrad with the gyro alone (its noise and the alignment's), and
+  // 0.597 mrad at the fixed rate.
+  EXPECT_LT(bounded, gyro_only + 0.05e-3);
+  EXPECT_GT(fixed, gyro_only + 0.3e-3);
+}
+
+TEST(Estimator, WhileTurningThePublishedTiltFollowsAGyroAxisError) {
+  // A level spin about z at 0.5 rad/s whose gyro leaks 1 % of the rate into body x (an axis
+  // misalignment): the gyro attitude tilts by up to 2 % rad, and the device does not accelerate,
+  // so the low-passed force shows the true up. The correction may follow it at 0.5 % of the rate.
+  test::Noise quiet;
+  quiet.accel_sigma_m_s2 = 0.005;
+  quiet.gyro_sigma_rad_s = 5e-4;
+  auto samples = test::RestThenSpin(400, 5, 8, 0.5, quiet);
+  for (auto& s : samples) s.gyro_rad_s.x() += 0.01 * (NsToS(s.t_ns) > 5.0 ? 0.5 : 0.0);
+  const double bounded = PublishedTiltInMotionRad(EstimatorConfig{}, samples);
+  const double fixed = PublishedTiltInMotionRad(FixedTiltCorrectionRate(), samples);
+  const double gyro_only = PublishedTiltInMotionRad(GyroOnlyTilt(), samples);
+  // Measured: 12.1 mrad, against 19.9 mrad with the gyro alone and 19.3 mrad at the fixed rate
+  // (the 5 s low-pass, not the rate bound, lags a tilt that turns with the body).
+  EXPECT_LT(bounded, 0.7 * gyro_only);
+  EXPECT_GT(fixed, 0.9 * gyro_only);
+}
+
 TEST(Estimator, DriftAgeGrowsDuringMotionAndResetsAtRest) {
   DeviceEstimator e;
   const Trace r =

@@ -327,9 +327,14 @@ std::vector<Entry> MakeEntries() {
            &AttitudeConfig::tilt_lowpass_time_constant_s, AtLeast(0), "s",
            "During motion, time constant of the accelerometer low-pass in a gyro-stabilised "
            "frame that the published tilt follows (0: off; position never uses it)."),
+      Real("attitude.gyro_rate_error_fraction", kAttitude,
+           &AttitudeConfig::gyro_rate_error_fraction, Between(0.0, 1.0), "",
+           "During motion, the published tilt may move away from the gyro attitude as fast as "
+           "the gyro's tilt can drift: the standard error of its bias plus this fraction of the "
+           "angular rate (scale-factor and axis-misalignment error)."),
       Real("attitude.tilt_correction_max_rate_rad_s", kAttitude,
            &AttitudeConfig::tilt_correction_max_rate_rad_s, AtLeast(0), "rad/s",
-           "The published tilt may move away from the gyro attitude at most this fast."),
+           "The published tilt may always move away from the gyro attitude at least this fast."),
       Bool("attitude.learn_motion_tilt_drift", kAttitude, &AttitudeConfig::learn_motion_tilt_drift,
            "Learn the tilt drift seen over a motion (the gravity mismatch at the next rest over "
            "the motion's duration) and remove it during later motions."),

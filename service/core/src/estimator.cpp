@@ -127,12 +127,22 @@ class DeviceEstimator::Impl {
               ? Eigen::Vector3d(axis * (std::atan2(sin_angle, up.dot(ref)) / sin_angle))
               : Eigen::Vector3d::Zero();
       Eigen::Vector3d step = target - tilt_corr;
-      const double max_step =
-          std::max(config.attitude.tilt_correction_max_rate_rad_s, 2.0 * tilt_drift_rate_rad_s) *
-          dt_s;
+      const double max_step = MaxTiltDriftRate(w_mid) * dt_s;
       if (step.norm() > max_step) step *= max_step / step.norm();
       tilt_corr += step;
     }
+  }
+  // How fast the gyro attitude's tilt may be drifting now, which bounds how fast the published
+  // tilt may follow the accelerometer: the standard error of the gyro bias in use (its noise over
+  // the bias's sample count), plus the rate errors a gyro's scale factor and axis misalignment
+  // make of this angular rate, or the drift measured at this device's stops if that is larger.
+  double MaxTiltDriftRate(const Eigen::Vector3d& w_body_rad_s) const noexcept {
+    const double bias_sigma = bias.sample_count > 0
+                                  ? gyro_noise / std::sqrt(static_cast<double>(bias.sample_count))
+                                  : gyro_noise;
+    const double model =
+        bias_sigma + config.attitude.gyro_rate_error_fraction * w_body_rad_s.norm();
+    return std::max({config.attitude.tilt_correction_max_rate_rad_s, model, tilt_drift_rate_rad_s});
   }
   void Align(const RestStats& st, std::int64_t t_ns) noexcept;
   // Books a new estimate from a rest's statistics (sequence, window, spreads) and applies the

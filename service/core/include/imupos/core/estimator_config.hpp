@@ -110,10 +110,13 @@ struct AttitudeConfig {
   // During motion the published tilt follows a low-pass of the accelerometer in a
   // gyro-stabilised frame with this time constant (0 switches it off). Position never uses it.
   double tilt_lowpass_time_constant_s = 5.0;
-  // The published tilt may move away from the gyro attitude at most this fast, or twice the tilt
-  // drift rate measured at this device's stops if that is larger: a gyro's tilt drift is slow,
-  // while a smooth move's acceleration would otherwise leak into the low-pass.
-  double tilt_correction_max_rate_rad_s = 0.0002;
+  // The published tilt may move away from the gyro attitude no faster than the gyro's tilt can be
+  // drifting: the standard error of its bias estimate, plus this fraction of the angular rate
+  // (the rate error of scale factor and axis misalignment; 0.5 %: the low end of consumer MEMS),
+  // or the drift rate measured at this device's stops, or this floor, whichever is largest. A
+  // smooth move's acceleration would otherwise leak into the low-pass.
+  double gyro_rate_error_fraction = 0.005;
+  double tilt_correction_max_rate_rad_s = 0.0;
   // Learn the tilt drift seen over a motion (gravity mismatch at the next rest / duration) and
   // remove it during later motions.
   bool learn_motion_tilt_drift = true;
