@@ -289,6 +289,15 @@ integration:
   # Range: true | false.
   dedrift_at_stop: true
 
+  # At motion start, the integration restarts this long before the stillness test's own lag
+  # (window_s, or two step_s for the paper detector).
+  # A smooth start (acceleration rising from zero, as a hand or a head moves) has moved the device
+  # before the window test can see it, and the velocity it gained then would be lost for the whole
+  # motion: 2-4 mm/s on the simulated vertical circle, 10-20 mm by its end. Restarting earlier
+  # costs only the noise of the rest samples it adds. The biases are still cut off at the lag.
+  # Unit: s. Range: [0, 1].
+  onset_margin_s: 0.025
+
 # -------------------------------------------------------------------------------------------------
 # Service: settings of the DDS service only (the core and the offline tools ignore them). Devices
 # are told apart by their id; each has its own estimator.

@@ -77,15 +77,15 @@ TEST_P(ScenarioAccuracy, WithinBounds) {
 // Measured on seed 7; bound = measured x 1.5. "> paper" marks a bound looser than the paper.
 const Bounds kBounds[] = {
   // scenario              sensor     moved  other  final  angle  rotation
-  {"forward_1m",         "stim300", 0.014, 0.0075, 0.0059, 0.13,  0.059},   // angle > paper
-  {"forward_back_1m",    "stim300", 0.014, 0.011, 0.006, 0.13,  0.059},   // angle > paper
-  {"diagonal_return_1m", "stim300", 0.015, 0.0053, 0.0065, 0.13,  0.057},   // angle > paper
-  {"vertical_circle",    "stim300", 0.031, 0.063, 0.026, 0.13,  0.06},   // angle > paper
-  {"angular_vertical",   "stim300", 0.0,   0.075, 0.059, 0.14,  0.2},   // angle, rotation > paper
-  {"forward_1m",         "bmi",     0.024, 0.023, 0.028, 2.7,   0.14},   // angle > paper
-  {"forward_back_1m",    "bmi",     0.029, 0.033, 0.022, 2.7,   0.14},   // angle > paper
-  {"diagonal_return_1m", "bmi",     0.03,  0.033, 0.021, 2.7,   0.14},   // angle > paper
-  {"vertical_circle",    "bmi",     0.034, 0.14,  0.032, 2.7,   0.14},   // angle > paper
+  {"forward_1m",         "stim300", 0.015, 0.0074, 0.0057, 0.13,  0.059},   // angle > paper
+  {"forward_back_1m",    "stim300", 0.015, 0.0087, 0.006, 0.13,  0.059},   // angle > paper
+  {"diagonal_return_1m", "stim300", 0.015, 0.0051, 0.0062, 0.13,  0.057},   // angle > paper
+  {"vertical_circle",    "stim300", 0.021, 0.062, 0.025, 0.13,  0.06},   // angle > paper
+  {"angular_vertical",   "stim300", 0.0,   0.072, 0.059, 0.14,  0.2},   // angle, rotation > paper
+  {"forward_1m",         "bmi",     0.025, 0.022, 0.028, 2.7,   0.14},   // angle > paper
+  {"forward_back_1m",    "bmi",     0.032, 0.033, 0.022, 2.7,   0.14},   // angle > paper
+  {"diagonal_return_1m", "bmi",     0.032, 0.033, 0.022, 2.7,   0.14},   // angle > paper
+  {"vertical_circle",    "bmi",     0.028, 0.14,  0.035, 2.7,   0.14},   // angle > paper
   {"angular_vertical",   "bmi",     0.0,   8.9,   6,     2.9,   1.1},   // other, final, angle, rotation > paper
 };
 // clang-format on

@@ -22,7 +22,7 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0x696ae2d34df5a5ebULL;  // tilt rate bound
+constexpr std::uint64_t kExpectedChecksum = 0xea63e41a1364d6dcULL;  // onset margin
 
 class Fnv1a {
  public:

@@ -255,6 +255,44 @@ TEST(Estimator, WhileTurningThePublishedTiltFollowsAGyroAxisError) {
   EXPECT_GT(fixed, 0.9 * gyro_only);
 }
 
+// Velocity error along the move at its middle, where the true speed peaks (1.875 D / T),
+// averaged over seeds so that what is left is the systematic part.
+double MidMoveVelocityErrorMs(const EstimatorConfig& config) {
+  constexpr double kRest_s = 5.0, kMove_s = 4.0, kDistance_m = 1.0;
+  constexpr int kSeeds = 8;
+  double sum = 0.0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    test::Noise noise;
+    noise.accel_sigma_m_s2 = 0.03;  // the window test then needs about 0.1 m/s^2 to see motion
+    noise.gyro_sigma_rad_s = 5e-4;
+    noise.seed = static_cast<std::uint32_t>(seed);
+    DeviceEstimator e(config);
+    bool taken = false;
+    for (const auto& s :
+         test::RestMoveRest(400, kRest_s, kMove_s, 3, Eigen::Vector3d(kDistance_m, 0, 0), noise)) {
+      e.Step(s);
+      if (!taken && NsToS(s.t_ns) >= kRest_s + 0.5 * kMove_s) {
+        sum += e.pose().v_nav_m_s.x() - 1.875 * kDistance_m / kMove_s;
+        taken = true;
+      }
+    }
+  }
+  return sum / kSeeds;
+}
+
+TEST(Estimator, ASmoothStartIsIntegratedFromBeforeTheWindowCouldSeeIt) {
+  // A minimum-jerk start: the acceleration rises from zero, so the device has moved before the
+  // 0.1 s window's energy crosses its threshold, and that velocity would be lost.
+  EstimatorConfig at_lag;
+  at_lag.integration.onset_margin_s = 0.0;
+  const double with_margin = MidMoveVelocityErrorMs(EstimatorConfig{});
+  const double without = MidMoveVelocityErrorMs(at_lag);
+  // Measured: -1.6 mm/s against -2.9 mm/s at the lag (a 0.1 s margin: -0.5 mm/s, but on the
+  // real recordings the extra rest samples' noise then costs more than it gains).
+  EXPECT_LT(std::abs(with_margin), 0.7 * std::abs(without));
+  EXPECT_LT(with_margin, 0.0);  // what is left is still a loss, not an overshoot
+}
+
 TEST(Estimator, DriftAgeGrowsDuringMotionAndResetsAtRest) {
   DeviceEstimator e;
   const Trace r =

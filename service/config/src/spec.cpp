@@ -347,6 +347,10 @@ std::vector<Entry> MakeEntries() {
       Bool("integration.dedrift_at_stop", kIntegration, &IntegrationConfig::dedrift_at_stop,
            "At a stop, where the true velocity is zero, remove the position error implied by the "
            "velocity error, assuming it grew linearly over the motion."),
+      Real("integration.onset_margin_s", kIntegration, &IntegrationConfig::onset_margin_s,
+           Between(0.0, 1.0), "s",
+           "At motion start, the integration restarts this long before the stillness test's own "
+           "lag (window_s, or two step_s for the paper detector)."),
 
       // --- service: the DDS service only ---
       Integer("service.domain_id", kService, &ServiceConfig::domain_id, Between(0, 232), "",

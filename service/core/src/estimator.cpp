@@ -29,7 +29,8 @@ class DeviceEstimator::Impl {
         detector(c.stillness),
         rest(static_cast<std::size_t>(std::max(c.bias.median_window, 1))),
         history(
-            static_cast<std::size_t>(std::ceil(detector.lag_s() * StillnessDetector::kMaxRateHz)) +
+            static_cast<std::size_t>(std::ceil((detector.lag_s() + c.integration.onset_margin_s) *
+                                               StillnessDetector::kMaxRateHz)) +
             4) {
     Reset();
   }
@@ -331,12 +332,17 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
 
 void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
   const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
+  // The window test saw no motion before one lag ago, which bounds the bias cut-off. A smooth
+  // start (acceleration rising from zero) has moved the device a little before that: the
+  // integration restarts a margin earlier, where extra rest samples cost only their noise.
   const std::int64_t onset_ns = t_ns - lag_ns;
+  const std::int64_t restart_ns =
+      onset_ns - static_cast<std::int64_t>(config.integration.onset_margin_s * kNsPerS);
   const std::size_t cap = history.size();
   const std::size_t start = (hist_head + cap - hist_count) % cap;
   std::size_t first = 0;
-  while (first < hist_count && history[(start + first) % cap].s.t_ns <= onset_ns) ++first;
-  // The attitude at the onset: re-levelling during the detector lag already followed the
+  while (first < hist_count && history[(start + first) % cap].s.t_ns <= restart_ns) ++first;
+  // The attitude at the restart: re-levelling during the detector lag already followed the
   // motion's acceleration, so the current one would turn part of it into a tilt and a bias.
   if (first < hist_count) q_int = history[(start + first) % cap].q_before;
   // Cut-off: the biases of this rest, from samples before the motion could have begun, taken
@@ -361,7 +367,7 @@ void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
       w_prev = e.s.gyro_rad_s;
     }
   }
-  motion_start_ns = std::min(onset_ns, t_ns);
+  motion_start_ns = std::min(restart_ns, t_ns);
   last_zupt_ns = motion_start_ns;
   state = MotionState::kMoving;
   state_since_ns = t_ns;

@@ -129,6 +129,9 @@ struct IntegrationConfig {
   // At a stop the velocity error is known (true v = 0); assuming it grew linearly over the
   // motion, remove the position error it implies at that moment.
   bool dedrift_at_stop = true;
+  // At motion start the integration restarts this long before the stillness test's own lag: a
+  // smooth start moves the device before the window test can see it.
+  double onset_margin_s = 0.025;
 };
 
 struct EstimatorConfig {
