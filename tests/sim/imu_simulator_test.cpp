@@ -186,6 +186,27 @@ TEST(SensorModels, RestMeanIsScaledGravityPlusTheTurnOnBias) {
   }
 }
 
+TEST(SensorModels, WhiteNoiseOnlyKeepsTheNoiseAndDropsEveryBiasAndScaleError) {
+  const SensorModel model = WhiteNoiseOnly(BmiModel());
+  const SimulatedRun run = Simulate(MakeScenario("still"), model, 3);
+  const Spread s = Measure(run.samples);
+  const double n = static_cast<double>(run.samples.size());
+  const double accel_sigma =
+      std::hypot(model.AccelNoiseSigma_m_s2(1000.0), model.accel_lsb_m_s2 / std::sqrt(12.0));
+  const double gyro_sigma =
+      std::hypot(model.GyroNoiseSigma_rad_s(1000.0), model.gyro_lsb_rad_s / std::sqrt(12.0));
+  EXPECT_EQ(run.errors.gyro_turn_on_bias_rad_s, Vector3d::Zero());
+  EXPECT_EQ(run.errors.accel_turn_on_bias_m_s2, Vector3d::Zero());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(s.accel[i] / accel_sigma, 1.0, 0.03) << i;
+    EXPECT_NEAR(s.gyro[i] / gyro_sigma, 1.0, 0.03) << i;
+    // Rest means are exactly g and zero up to the noise: no bias, scale factor or misalignment.
+    EXPECT_NEAR(s.accel_mean[i], i == 2 ? kG : 0.0, 5.0 * accel_sigma / std::sqrt(n)) << i;
+    EXPECT_NEAR(s.gyro_mean[i], 0.0, 5.0 * gyro_sigma / std::sqrt(n)) << i;
+  }
+  EXPECT_GT(BmiModel().gyro_turn_on_bias_rad_s, 0.0);  // the full model does have them
+}
+
 TEST(SensorModels, PerRunDrawsStayWithinTheirDatasheetBounds) {
   for (const auto& model : {Stim300Model(), BmiModel()}) {
     double largest_sf = 0.0;

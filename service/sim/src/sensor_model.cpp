@@ -104,6 +104,19 @@ SensorModel IdealModel() {
   return m;
 }
 
+SensorModel WhiteNoiseOnly(SensorModel m) {
+  m.name += " (white noise only)";
+  m.gyro_bias_instability_rad_s = 0.0;
+  m.gyro_turn_on_bias_rad_s = 0.0;
+  m.gyro_scale_factor = 0.0;
+  m.gyro_misalignment_rad = 0.0;
+  m.accel_bias_instability_m_s2 = 0.0;
+  m.accel_turn_on_bias_m_s2 = 0.0;
+  m.accel_scale_factor = 0.0;
+  m.accel_misalignment_rad = 0.0;
+  return m;
+}
+
 std::optional<SensorModel> SensorByName(const std::string& name) {
   if (name == "stim300") return Stim300Model();
   if (name == "bmi") return BmiModel();

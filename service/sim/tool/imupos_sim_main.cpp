@@ -33,7 +33,7 @@ void PrintUsage(std::ostream& os) {
   os << "usage: imupos-sim --scenario NAME --sensor stim300|bmi|ideal --seed N\n"
         "                  --imu OUT_IMU.csv --truth OUT_TRUTH.csv\n"
         "                  [--rate HZ] [--t0-ns NS] [--roll-deg DEG] [--pitch-deg DEG]\n"
-        "                  [--gravity M_S2]\n"
+        "                  [--gravity M_S2] [--errors all|white-noise]\n"
         "       imupos-sim --list | --help\n"
         "\n"
         "Simulates an IMU moved along a named scenario and writes two CSV files at the same\n"
@@ -52,6 +52,8 @@ void PrintUsage(std::ostream& os) {
         "  --roll-deg DEG    start roll (default 0), within +-85\n"
         "  --pitch-deg DEG   start pitch (default 0), within +-85\n"
         "  --gravity M_S2    magnitude of gravity (default 9.80665)\n"
+        "  --errors WHICH    all (default): every error of the sensor model; white-noise: its\n"
+        "                    white noise, quantisation and range only (the noise floor)\n"
         "  --list            print the scenarios and exit\n"
         "  --help            print this text and exit\n"
         "Exit codes: 0 done, 1 cannot write an output file, 2 usage error.\n";
@@ -76,9 +78,9 @@ void PrintScenarios(std::ostream& os) {
 int main(int argc, char** argv) {
   namespace sim = imupos::sim;
   // Options taking a value; --list and --help take none.
-  static const char* const kValued[] = {"--scenario",  "--sensor", "--seed",  "--imu",
-                                        "--truth",     "--rate",   "--t0-ns", "--roll-deg",
-                                        "--pitch-deg", "--gravity"};
+  static const char* const kValued[] = {"--scenario",  "--sensor",  "--seed",  "--imu",
+                                        "--truth",     "--rate",    "--t0-ns", "--roll-deg",
+                                        "--pitch-deg", "--gravity", "--errors"};
   std::map<std::string, std::string> args;
   bool list = false;
   for (int i = 1; i < argc; ++i) {
@@ -124,8 +126,15 @@ int main(int argc, char** argv) {
     for (const auto& n : sim::ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
     return UsageError("--scenario " + scenario + ": unknown (known: " + known + ")");
   }
-  const std::optional<sim::SensorModel> model = sim::SensorByName(args["--sensor"]);
+  std::optional<sim::SensorModel> model = sim::SensorByName(args["--sensor"]);
   if (!model) return UsageError("--sensor " + args["--sensor"] + ": use stim300, bmi or ideal");
+  if (args.count("--errors")) {
+    if (args["--errors"] == "white-noise") {
+      model = sim::WhiteNoiseOnly(*model);
+    } else if (args["--errors"] != "all") {
+      return UsageError("--errors " + args["--errors"] + ": use all or white-noise");
+    }
+  }
   std::uint64_t seed = 0;
   if (!ParseUint64(args["--seed"], &seed)) {
     return UsageError("--seed " + args["--seed"] + ": must be an unsigned 64-bit integer");

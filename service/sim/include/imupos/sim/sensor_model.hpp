@@ -61,6 +61,11 @@ SensorModel BmiModel();
 // No errors at all: the output is the exact truth (for tests).
 SensorModel IdealModel();
 
+// The same sensor with its white noise, quantisation and range only: no bias instability, turn-on
+// bias, scale factor or misalignment. What is left of an estimator's error on it is the floor
+// that the white noise sets (an error budget's first line).
+SensorModel WhiteNoiseOnly(SensorModel model);
+
 // "stim300", "bmi" or "ideal"; nullopt otherwise.
 std::optional<SensorModel> SensorByName(const std::string& name);
 std::vector<std::string> SensorNames();
