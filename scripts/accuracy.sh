@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The accuracy report: a Monte Carlo over the paper's simulated moves (imupos-sim -> imupos-replay
-# -> imupos-eval) with the default configuration and with the paper's stillness detector, plus the
+# -> imupos-eval) with the default configuration and with the paper's stillness detector, and on
+# the sensors' white noise alone (the error budget), plus the
 # real recordings in ../shared/data when present (BROAD against a naive strapdown baseline, x-io
 # loop closure). Writes docs/accuracy.md and a few plots under docs/accuracy/.
 #
@@ -49,7 +50,13 @@ run_one() {
       awk -v p="SIM $sensor $scenario $cfg $seed" '/^RESULT /{ sub(/^RESULT /, ""); print p, $0 }'
     rm -f "$base.$cfg.traj.csv"
   done
-  rm -f "$base.imu.csv" "$base.truth.csv"
+  # The error budget's first line: the same move and seed on the sensor's white noise alone.
+  "$sim" --scenario "$scenario" --sensor "$sensor" --seed "$seed" --errors white-noise \
+    --imu "$base.imu.csv" --truth "$base.truth.csv" >/dev/null 2>&1
+  "$replay" --input "$base.imu.csv" --output "$base.wn.traj.csv" 2>/dev/null
+  "$evaluate" --traj "$base.wn.traj.csv" --truth-sim "$base.truth.csv" --json 2>/dev/null |
+    awk -v p="SIM $sensor $scenario white_noise $seed" '/^RESULT /{ sub(/^RESULT /, ""); print p, $0 }'
+  rm -f "$base.wn.traj.csv" "$base.imu.csv" "$base.truth.csv"
 }
 export -f run_one
 export sim replay evaluate work
@@ -287,6 +294,40 @@ paper_still() {
       done
     done
   done
+  echo
+  echo "### Error budget: what the sensor's white noise alone leaves"
+  echo
+  echo "The same moves and seeds with \`imupos-sim --errors white-noise\`: the sensor's white noise,"
+  echo "quantisation and range, without bias instability, turn-on bias, scale factor or"
+  echo "misalignment, replayed with the default configuration. Where the two columns agree, the"
+  echo "error is the noise's and no estimator tuning removes it; where the full model is far worse,"
+  echo "the sensor's systematic errors are what is left to model."
+  echo
+  echo "| sensor | scenario | position p95, full model (m) | position p95, white noise only (m) | rotation p95, full (°) | rotation p95, white noise (°) | position target |"
+  echo "|---|---|---|---|---|---|---|"
+  for sensor in $sensors; do
+    pos_t=0.05
+    if [ "$sensor" = stim300 ]; then pos_t=0.02; fi
+    for scenario in $scenarios; do
+      read -r _ wp <<<"$(mcstat $sensor $scenario default worst_axis_max)"
+      read -r _ np <<<"$(mcstat $sensor $scenario white_noise worst_axis_max)"
+      read -r _ rp <<<"$(mcstat $sensor $scenario default rotation)"
+      read -r _ nrp <<<"$(mcstat $sensor $scenario white_noise rotation)"
+      echo "| $sensor | $scenario | $wp | $np | $rp | $nrp | $pos_t |"
+    done
+  done
+  echo
+  echo "Why the vertical circle stays above its position target. The circle is 6 s of motion after"
+  echo "a 5 s rest, of which about 4 s give the biases (\`bias.median_window\` 4096 at 1 kHz). For a"
+  echo "strapdown aligned at that rest, white noise alone gives per axis, at the end of a motion of"
+  echo "T seconds after a rest of R seconds (q_a, q_g: accelerometer and gyro noise densities):"
+  echo "the rest's force reference, q_a/√R·T²/2; its gyro bias, g·q_g/√R·T³/6; the accelerometer"
+  echo "noise integrated twice, q_a·T^1.5/√3; the gyro noise's tilt, g·q_g·T^2.5/√20. For the"
+  echo "STIM300 datasheet (q_a = 0.06 m/s/√h, q_g = 0.15°/√h) at T = 6 s, R = 4 s these are 9, 8,"
+  echo "8.5 and 8.4 mm: 17 mm per axis (1σ), and the worst of the axes over the run reaches about"
+  echo "2.5σ at p95, 0.04 m. For the BMI160 (180 µg/√Hz, 0.007 °/s/√Hz) they are 16, 22, 15 and"
+  echo "24 mm: 39 mm, about 0.09 m at p95. The white-noise column measures the same. The 1 m moves"
+  echo "(3 s) have 4 mm (STIM300) and 8 mm (BMI160) per axis, within their targets."
   echo
   echo "Plots of seed 1 with the default configuration (trajectory against truth, error against"
   echo "time, stillness timeline):"

@@ -12,7 +12,7 @@
 # protect hand moves (a smooth move's middle is not a stop) are relaxed because a foot's swing
 # is never smooth enough to pass the statistic.
 #
-# Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.06 m with this
+# Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.05 m with this
 # profile, against 7 m with the default one. It was set from physical reasoning and checked on
 # that one recording only; treat the threshold as a starting point for your own shoe and gait.
 stillness:
