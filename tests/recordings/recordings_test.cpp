@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "imupos/core/estimator.hpp"
+#include "imupos/eval/metrics.hpp"
+#include "imupos/eval/naive.hpp"
 #include "imupos/io/csv.hpp"
 
 namespace imupos {
@@ -103,6 +105,71 @@ TEST(Recordings, BroadSlowRotationCompletesWithoutRejects) {
   EXPECT_GT(StillShare(r, {0.0, 26.0}, 1.5), 0.95);
 }
 
+// BROAD's fair metric (data README) for imupos and for the naive strapdown restarted at every
+// ground-truth onset, as scripts/accuracy.sh reports it.
+struct BroadScore {
+  eval::BroadMetrics imupos, naive;
+};
+
+BroadScore ScoreBroadTrial(const std::string& trial) {
+  BroadScore score;
+  std::vector<core::ImuSample> samples;
+  std::vector<eval::GroundTruthRow> gt;
+  std::string err;
+  EXPECT_TRUE(io::ReadImuCsv(DataFile("broad/" + trial + "_imu.csv"), &samples, &err)) << err;
+  EXPECT_TRUE(eval::ReadBroadGroundTruth(DataFile("broad/" + trial + "_gt.csv"), &gt, &err)) << err;
+  core::DeviceEstimator e;
+  eval::Estimate est;
+  for (const auto& s : samples) {
+    if (!e.Step(s).accepted()) continue;
+    eval::EstimateRow row;
+    row.traj.t_s = core::NsToS(e.pose().t_ns);
+    row.traj.p_nav_m = e.pose().p_nav_m;
+    row.traj.v_nav_m_s = e.pose().v_nav_m_s;
+    row.traj.q_nav_body = e.pose().q_nav_body;
+    row.traj.still = e.pose().still;
+    row.valid = e.pose().valid;
+    est.push_back(row);
+  }
+  eval::NaiveOptions naive;
+  for (std::size_t k = 1; k < gt.size(); ++k) {
+    if (gt[k].moving && !gt[k - 1].moving) naive.restart_times_s.push_back(gt[k].t_s);
+  }
+  score.imupos = eval::EvaluateBroad(est, gt);
+  score.naive =
+      eval::EvaluateBroad(eval::EstimateFromRows(eval::NaiveStrapdown(samples, naive)), gt);
+  return score;
+}
+
+// Issue targets: at least 2x better than the naive strapdown at 2, 3 and 5 s after each onset
+// (mean over the onsets), inclination RMSE during motion at most 1.5 deg. The margins below are
+// what this estimator measures (docs/accuracy.md), so that a regression shows.
+void ExpectBroadTargets(const std::string& trial, double min_ratio, double max_incl_deg) {
+  const std::string path = DataFile("broad/" + trial + "_imu.csv");
+  REQUIRE_RECORDING(path);
+  const BroadScore s = ScoreBroadTrial(trial);
+  ASSERT_GE(s.imupos.onsets.size(), 3u);
+  for (std::size_t h = 2; h < eval::kBroadHorizons_s.size(); ++h) {  // 2, 3 and 5 s
+    const double ours = s.imupos.horizons[h].mean_m, theirs = s.naive.horizons[h].mean_m;
+    ::testing::Test::RecordProperty(
+        "ratio_at_" + std::to_string(static_cast<int>(eval::kBroadHorizons_s[h])) + "s",
+        std::to_string(theirs / ours));
+    EXPECT_GE(theirs / ours, min_ratio) << trial << " at " << eval::kBroadHorizons_s[h]
+                                        << " s: imupos " << ours << " m, naive " << theirs << " m";
+  }
+  EXPECT_LE(s.imupos.inclination_rmse_deg, max_incl_deg) << trial;
+}
+
+TEST(Recordings, BroadRotationTrialBeatsTheNaiveStrapdownTwiceOver) {
+  // Measured: 2.5x / 2.6x / 2.4x at 2 / 3 / 5 s, inclination 0.82 deg.
+  ExpectBroadTargets("04_undisturbed_slow_rotation_with_breaks_A", 2.2, 1.0);
+}
+
+TEST(Recordings, BroadTranslationTrialBeatsTheNaiveStrapdownTwiceOver) {
+  // Measured: 2.7x / 3.8x / 4.2x at 2 / 3 / 5 s, inclination 0.42 deg.
+  ExpectBroadTargets("14_undisturbed_slow_translation_with_breaks_B", 2.4, 0.6);
+}
+
 TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   const std::string path = DataFile("xio/short_walk_imu.csv");
   REQUIRE_RECORDING(path);
@@ -133,7 +200,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   ASSERT_GT(n_last, 0);
   const double closure_m = (last / n_last - first / n_first).norm();
   RecordProperty("loop_closure_m", std::to_string(closure_m));
-  EXPECT_LT(closure_m, 0.09);  // measured 0.059 m; x-io's own offline result is 0.082 m
+  EXPECT_LT(closure_m, 0.075);  // measured 0.049 m; x-io's own offline result is 0.082 m
 }
 
 }  // namespace
