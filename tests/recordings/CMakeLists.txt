@@ -1,8 +1,8 @@
 # Recording tier: the estimator and imupos-replay on the real recordings in ../shared/data.
 # Every test here skips, saying so, when the data folder is absent.
 add_executable(imupos_recording_tests recordings_test.cpp)
-target_link_libraries(imupos_recording_tests PRIVATE imupos::core imupos::io imupos::eval GTest::gtest_main
-                                                     imupos::build_flags)
+target_link_libraries(imupos_recording_tests PRIVATE imupos::core imupos::io imupos::eval
+                                                     GTest::gtest_main imupos::build_flags)
 target_compile_definitions(imupos_recording_tests
                            PRIVATE IMUPOS_SHARED_DATA_DIR="${IMUPOS_SHARED_DATA_DIR}")
 gtest_discover_tests(imupos_recording_tests PROPERTIES LABELS recordings DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 // The estimator on real recordings: it completes, counts the faults the files are known to
-// have, and finds the rests the data README lists.
+// have, finds the rests the data README lists, and holds the accuracy targets the report shows
+// (BROAD against the naive strapdown, the x-io foot loop).
 #include <gtest/gtest.h>
 
 #include <filesystem>
