@@ -27,6 +27,12 @@ Trace Replay(DeviceEstimator& e, const std::vector<ImuSample>& samples) {
   return r;
 }
 
+// Angle between the body's view of nav up and body z: the tilt of an attitude from level.
+double TiltFromLevelRad(const Eigen::Quaterniond& q_nav_body) {
+  const Eigen::Vector3d up = q_nav_body.conjugate() * Eigen::Vector3d::UnitZ();
+  return std::atan2(up.head<2>().norm(), up.z());
+}
+
 TEST(Estimator, StillDeviceAlignsAndStaysAtTheOrigin) {
   DeviceEstimator e;
   const auto samples =
@@ -123,8 +129,7 @@ double TiltAfterABrakingTailRad(const EstimatorConfig& config) {
     const double t = NsToS(s.t_ns);
     if (t > 5.0 && stop_s < 0.0 && e.pose().still) stop_s = t;
     if (stop_s > 0.0 && t < stop_s + 1.0) {
-      const Eigen::Vector3d up = e.pose().q_nav_body.conjugate() * Eigen::Vector3d::UnitZ();
-      worst = std::max(worst, std::atan2(up.head<2>().norm(), up.z()));
+      worst = std::max(worst, TiltFromLevelRad(e.pose().q_nav_body));
     }
   }
   return worst;
@@ -201,8 +206,7 @@ double PublishedTiltInMotionRad(const EstimatorConfig& config,
   for (const auto& s : samples) {
     e.Step(s);
     if (NsToS(s.t_ns) <= 5.0 || e.pose().still) continue;
-    const Eigen::Vector3d up = e.pose().q_nav_body.conjugate() * Eigen::Vector3d::UnitZ();
-    worst = std::max(worst, std::atan2(up.head<2>().norm(), up.z()));
+    worst = std::max(worst, TiltFromLevelRad(e.pose().q_nav_body));
   }
   return worst;
 }

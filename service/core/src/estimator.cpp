@@ -48,6 +48,7 @@ class DeviceEstimator::Impl {
     accel_noise = gyro_noise = 0.0;
     gravity = 0.0;
     relevel_slowest_s = config.attitude.relevel_max_time_constant_s;
+    gyro_bias_sigma_rad_s = 0.0;
     ClearMotionState();
     p.setZero();
     q_int.setIdentity();
@@ -138,12 +139,15 @@ class DeviceEstimator::Impl {
   // the bias's sample count), plus the rate errors a gyro's scale factor and axis misalignment
   // make of this angular rate, or the drift measured at this device's stops if that is larger.
   double MaxTiltDriftRate(const Eigen::Vector3d& w_body_rad_s) const noexcept {
-    const double bias_sigma = bias.sample_count > 0
-                                  ? gyro_noise / std::sqrt(static_cast<double>(bias.sample_count))
-                                  : gyro_noise;
     const double model =
-        bias_sigma + config.attitude.gyro_rate_error_fraction * w_body_rad_s.norm();
+        gyro_bias_sigma_rad_s + config.attitude.gyro_rate_error_fraction * w_body_rad_s.norm();
     return std::max({config.attitude.tilt_correction_max_rate_rad_s, model, tilt_drift_rate_rad_s});
+  }
+  // Puts a rest's gyro centre in use (estimate, detector) with its standard error.
+  void UseGyroBias(const RestStats& st) noexcept {
+    bias.gyro_body_rad_s = GyroBias(st);
+    gyro_bias_sigma_rad_s = gyro_noise / std::sqrt(static_cast<double>(std::max(st.count, 1u)));
+    detector.SetGyroBias(bias.gyro_body_rad_s);
   }
   void Align(const RestStats& st, std::int64_t t_ns) noexcept;
   // Books a new estimate from a rest's statistics (sequence, window, spreads) and applies the
@@ -210,6 +214,9 @@ class DeviceEstimator::Impl {
   bool ever_aligned = false;
   double accel_noise = 0.0, gyro_noise = 0.0, gravity = 0.0;
   double relevel_slowest_s = 0.0;  // the slowest re-levelling time constant (set at alignment)
+  // Standard error of the gyro bias in use: its noise over the sample count of the rest that
+  // gave it (not bias.sample_count, which also books the tilt comparisons and rejected rests).
+  double gyro_bias_sigma_rad_s = 0.0;
 
   MotionState state = MotionState::kUnaligned;
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
@@ -264,7 +271,7 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
     history[(hist_head + history.size() - 1 - i) % history.size()].q_before = q_int;
   }
   // The alignment rest gives the first biases.
-  bias.gyro_body_rad_s = GyroBias(st);
+  UseGyroBias(st);
   bias.accel_nav_m_s2 = q_int * AccelCentre(st) - Eigen::Vector3d(0.0, 0.0, gravity);
   bias.accel_spread_m_s2 = st.accel_spread;
   bias.gyro_spread_rad_s = st.gyro_spread;
@@ -275,7 +282,6 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
   bias.valid = bias.accepted = true;
   bias.reject_reason = "";
   ++bias.sequence;
-  detector.SetGyroBias(bias.gyro_body_rad_s);
   state = MotionState::kStill;
   state_since_ns = t_ns;
   last_zupt_ns = t_ns;
@@ -322,11 +328,10 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
   rest_pushes_since_bias = 0;
   rest_has_estimate = true;
   if (!RecordRestEstimate(st)) return false;
-  bias.gyro_body_rad_s = GyroBias(st);
+  UseGyroBias(st);
   // The paper's zero bias in the nav frame: the whole rest specific force less g, taken with
   // the attitude the motion will start from.
   bias.accel_nav_m_s2 = q_int * AccelCentre(st) - Eigen::Vector3d(0.0, 0.0, gravity);
-  detector.SetGyroBias(bias.gyro_body_rad_s);
   return true;
 }
 
