@@ -4,10 +4,14 @@
 # CTest runs each in smoke mode (label bench, one at a time, no timing assertions: the line must
 # be printed, nothing more).
 find_package(benchmark REQUIRED)
+# The tests' DDS profile and domains (tests/support), also when the tests are not built.
+if(NOT TARGET imupos_test_support)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)
+endif()
 
 add_library(imupos_bench_common STATIC common/recording.cpp common/proc.cpp)
 target_include_directories(imupos_bench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(imupos_bench_common PUBLIC imupos::core imupos::sim
+target_link_libraries(imupos_bench_common PUBLIC imupos::core imupos::sim imupos_test_support
                       PRIVATE imupos::build_flags)
 
 add_executable(imupos-estimator-bench estimator_bench.cpp)
@@ -20,14 +24,12 @@ set(imupos_bench_smoke_estimator $<TARGET_FILE:imupos-estimator-bench> --smoke)
 if(TARGET imupos-service)
   find_package(Threads REQUIRED)
   add_executable(imupos-bench-relay relay_main.cpp)
-  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds imupos::io Threads::Threads
-                        imupos::build_flags)
+  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds imupos::io imupos_test_support
+                        Threads::Threads imupos::build_flags)
 
   set(imupos_bench_defs
     IMUPOS_BENCH_SERVICE_EXE="$<TARGET_FILE:imupos-service>"
-    IMUPOS_BENCH_RELAY_EXE="$<TARGET_FILE:imupos-bench-relay>"
-    IMUPOS_BENCH_QOS_SHM="${IMUPOS_SOURCE_DIR}/config/imupos_qos.xml"
-    IMUPOS_BENCH_QOS_UDP="${IMUPOS_SOURCE_DIR}/config/imupos_qos_udp.xml")
+    IMUPOS_BENCH_RELAY_EXE="$<TARGET_FILE:imupos-bench-relay>")
 
   add_executable(imupos-bench-latency latency/latency_bench.cpp)
   target_link_libraries(imupos-bench-latency PRIVATE imupos_bench_common imupos::dds
@@ -72,3 +74,7 @@ foreach(name ${imupos_bench_smoke_tests})
   set_tests_properties(bench.${name} PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "RESULT \\{")
 endforeach()
+# The DDS smoke runs are watched by the loopback guard (tests/support).
+if(COMMAND imupos_guard_dds_tests)
+  imupos_guard_dds_tests()
+endif()

@@ -3,7 +3,8 @@
 // (the service's own types, QoS profiles and transports: the same participant wrapper), with no
 // estimation.
 //
-//   imupos-bench-relay --domain D [--qos FILE] [--direct | --handoff]
+//   imupos-bench-relay --domain D [--qos FILE] [--dds-profile NAME] [--direct | --handoff]
+//     --dds-profile  default: the tests' (IMUPOS_DDS_PROFILE, else loopback)
 //     --direct   (default) the pose is written from the reader's listener (Fast DDS's receive
 //     thread):
 //                the least any relay can do
@@ -30,6 +31,8 @@
 #include "imupos/dds/sample_queue.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
 #include "imupos/io/stop_signal.hpp"
+
+#include "dds_test_env.hpp"
 
 namespace {
 
@@ -123,6 +126,7 @@ void RunHandoffWorker(idds::SampleQueue* queue, fdds::DataWriter* writer) {
 int main(int argc, char** argv) {
   int domain = -1;
   std::string qos = idds::DefaultQosFile();
+  std::string dds_profile = imupos::testing::TestDdsProfile();
   bool handoff = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -130,13 +134,16 @@ int main(int argc, char** argv) {
       domain = std::atoi(argv[++i]);
     } else if (a == "--qos" && i + 1 < argc) {
       qos = argv[++i];
+    } else if (a == "--dds-profile" && i + 1 < argc) {
+      dds_profile = argv[++i];
     } else if (a == "--handoff") {
       handoff = true;
     } else if (a == "--direct") {
       handoff = false;
     } else {
       std::fprintf(stderr,
-                   "usage: imupos-bench-relay --domain D [--qos FILE] [--direct | --handoff]\n");
+                   "usage: imupos-bench-relay --domain D [--qos FILE] [--dds-profile NAME] "
+                   "[--direct | --handoff]\n");
       return 2;
     }
   }
@@ -153,7 +160,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<DirectRelay> direct;
     std::thread worker;
     {
-      idds::Participant participant(domain, "imupos-bench-relay");
+      idds::Participant participant(domain, dds_profile, "imupos-bench-relay");
       fdds::DataWriter* writer =
           participant.MakeWriter(participant.MakeTopic(idds::kPoseTopic, new msg::PosePubSubType()),
                                  idds::kProfilePoseWriter);

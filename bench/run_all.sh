@@ -9,10 +9,14 @@
 #
 # Full mode takes about 14 minutes on a 2-core VM; run it when the machine is quiet (the load
 # average is printed before and after) and compare only the ratios within one run.
+# Every participant runs the DDS profile IMUPOS_DDS_PROFILE (default loopback: nothing leaves
+# this host; the benchmarks' "udp" variants use its UDP-only twin).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(dirname "$here")"
+source "$root/scripts/lib/dds.sh"
+export IMUPOS_DDS_PROFILE="$imupos_dds_profile"
 smoke=""
 build=""
 out=""
@@ -40,6 +44,7 @@ mkdir -p "$work"
 : > "$out"
 
 echo "machine: nproc=$(nproc) cpu=\"$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //')\""
+echo "DDS profile: $IMUPOS_DDS_PROFILE"
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 start=$(date +%s)
 failed=0

@@ -311,6 +311,15 @@ service:
   # Range: a file path, or empty.
   qos_profile_file: ""
 
+  # Where the service's DDS traffic may go: the participant profile imupos_participant_<name> of
+  # the QoS file. Shipped: network (shared memory and UDP on every interface), network_udp (UDP
+  # only, for containers), loopback and loopback_udp (this host only: tests, benchmarks, a
+  # one-machine demo).
+  # The clients take the same names (--dds-profile); a service and its clients must be on
+  # profiles that can reach each other (a loopback profile reaches only this host).
+  # Range: a name of a-z, 0-9 and _.
+  dds_profile: "network"
+
   # Largest number of devices served at once, each with its own estimator.
   # Unit: devices. Range: [1, 100000].
   max_devices: 64

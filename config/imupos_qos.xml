@@ -3,9 +3,9 @@
   imupos QoS: the one place where the service's (and its clients') DDS QoS is set.
   Loaded by imupos-service (service.qos_profile_file; empty = this file), by the integration tests
   and by any client: DomainParticipantFactory::load_XML_profiles_file(), then
-  get_participant_qos_from_profile("imupos_participant") (a profile marked is_default_profile
-  becomes the default only when loaded by load_profiles() from FASTRTPS_DEFAULT_PROFILES_FILE)
-  and get_data{writer,reader}_qos_from_profile("imupos_...").
+  get_participant_qos_from_profile("imupos_participant_<dds profile>") (a profile marked
+  is_default_profile becomes the default only when loaded by load_profiles() from
+  FASTRTPS_DEFAULT_PROFILES_FILE) and get_data{writer,reader}_qos_from_profile("imupos_...").
   docs/topics.md lists which topic uses which profile.
 
   Sizing. Fast DDS allows 10 instances (devices, on a keyed topic) unless resource limits are
@@ -18,17 +18,20 @@
   and is then reused: no allocation per sample once warm. allocated_samples is what is reserved
   up front; the pools grow (once) up to max_samples under load.
 
-  Transports: shared memory between processes on one host, UDPv4 for discovery and across hosts
-  (see the participant profile). config/imupos_qos_udp.xml is the same profile set over UDPv4 only, for containers
-  that do not share /dev/shm (see the notes on Docker in docs/topics.md).
+  Transports: four participant profiles (the DDS profiles network, network_udp, loopback and
+  loopback_udp) share every writer and reader profile and differ in their transports only:
+  shared memory or not, UDPv4 on every interface or on 127.0.0.1 alone (see each below).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <!--
-      Transports: shared memory between processes on one host, UDPv4 for discovery and other
-      hosts: Fast DDS's defaults, but with a 2 MiB shared-memory segment instead of 512 KiB and a
+      Transports. Shared memory: Fast DDS's, but with a 2 MiB segment instead of 512 KiB and a
       deeper port queue, so that a burst of poses (or a large status) does not invalidate buffers
-      still being read ("Buffer is being invalidated, segment_size may be insufficient").
+      still being read ("Buffer is being invalidated, segment_size may be insufficient"). UDPv4 on
+      every interface (the network profiles), or on 127.0.0.1 only (the loopback ones): there an
+      interface allow-list keeps every socket on the loopback interface, and discovery probes
+      the first 32 participants of the domain on 127.0.0.1 (unicast initial peers; Fast DDS's
+      default of 4 would leave a fifth process of one domain undiscovered).
     -->
     <transport_descriptors>
       <transport_descriptor>
@@ -41,14 +44,85 @@
         <transport_id>imupos_udp</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>imupos_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
     </transport_descriptors>
 
-    <participant profile_name="imupos_participant" is_default_profile="true">
+    <!--
+      Participant profiles, one per DDS profile (service.dds_profile, the clients' option dds-profile):
+      imupos_participant_<name>. The network ones are for real deployments, the loopback ones
+      for tests, benchmarks and a demo on one machine (docs/topics.md, "DDS profiles").
+    -->
+    <!--
+      network (the default): shared memory between processes on one host, UDPv4 on every
+      interface for discovery (multicast 239.255.0.1) and for other hosts.
+    -->
+    <participant profile_name="imupos_participant_network" is_default_profile="true">
       <rtps>
         <name>imupos</name>
         <userTransports>
           <transport_id>imupos_shm</transport_id>
           <transport_id>imupos_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+    <!--
+      network_udp: UDPv4 only, no shared memory. For containers that share the network but not
+      /dev/shm (network_mode: host without ipc: host): there discovery works over UDP but Fast DDS
+      would pick shared memory for user data and nothing would arrive. Costs some latency.
+    -->
+    <participant profile_name="imupos_participant_network_udp">
+      <rtps>
+        <name>imupos</name>
+        <userTransports>
+          <transport_id>imupos_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+    <!--
+      loopback: this host only. Shared memory for user data, as in network; UDPv4 bound to
+      127.0.0.1 alone; discovery by unicast to 127.0.0.1 (a metatraffic unicast locator and no
+      multicast one, so Fast DDS adds no multicast locator and joins no group). Nothing it sends
+      can leave the machine.
+    -->
+    <participant profile_name="imupos_participant_loopback">
+      <rtps>
+        <name>imupos</name>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>imupos_shm</transport_id>
+          <transport_id>imupos_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+    <!-- loopback_udp: as loopback, without shared memory (the network_udp of one host). -->
+    <participant profile_name="imupos_participant_loopback_udp">
+      <rtps>
+        <name>imupos</name>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>imupos_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

@@ -30,7 +30,7 @@ RUN groupadd --system --gid 10001 imupos \
  && useradd --system --uid 10001 --gid imupos --home-dir /var/lib/imupos --create-home \
       --shell /usr/sbin/nologin imupos
 # The installed tree: bin/ (imupos-service, imupos-replay, imupos-headset, imupos-listen) and
-# share/imupos/config/ (imupos.yaml, imupos_qos.xml, imupos_qos_udp.xml, profiles/).
+# share/imupos/config/ (imupos.yaml, imupos_qos.xml, profiles/).
 COPY --from=build /opt/imupos /opt/imupos
 # The discovery server binary of fastdds-tools: it needs only libfastrtps2.9; the package itself
 # would pull in Python for the `fastdds` front end.

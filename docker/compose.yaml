@@ -11,8 +11,8 @@
 # is accepted, and the same topology runs on loopback with both discovery variants.
 #
 # DDS over containers:
-# - Transport: every participant uses config/imupos_qos_udp.xml, UDPv4 only. With the default
-#   profile (shared memory + UDP), participants that believe they are on one host (the same
+# - Transport: every participant uses the DDS profile network_udp of config/imupos_qos.xml,
+#   UDPv4 only. With the default profile network (shared memory + UDP), participants that believe they are on one host (the same
 #   network namespace, as with network_mode: host) send user data through /dev/shm segments;
 #   containers do not share /dev/shm unless ipc: host, so discovery would work and no data
 #   arrive. UDP only works the same on a bridge, on the host network and across hosts.
@@ -34,7 +34,7 @@ x-volumes: &volumes
   # The repository's config/ over the image's installed copy (read-only): QoS files and the
   # shipped configuration are taken from the checkout, no rebuild after an edit.
   - ../config:/opt/imupos/share/imupos/config:ro
-  # The service's configuration for containers (the UDP-only QoS file).
+  # The service's configuration for containers (the UDP-only DDS profile).
   - ./config/imupos-container.yaml:/etc/imupos/imupos.yaml:ro
 x-environment: &environment
   # Empty: simple discovery (multicast). host:port (discovery:11811 with the discovery
@@ -71,7 +71,8 @@ services:
     environment: *environment
     command: ["imupos-headset", "--scenario", "forward_back_1m", "--sensor", "bmi",
               "--seed", "1", "--devices", "2", "--speed", "1", "--domain", "0",
-              "--qos", "/opt/imupos/share/imupos/config/imupos_qos_udp.xml", "--wait", "60"]
+              "--qos", "/opt/imupos/share/imupos/config/imupos_qos.xml",
+              "--dds-profile", "network_udp", "--wait", "60"]
     healthcheck: *no-healthcheck
     depends_on:
       service:
@@ -84,7 +85,8 @@ services:
     volumes: *volumes
     environment: *environment
     command: ["imupos-listen", "--period", "1", "--domain", "0",
-              "--qos", "/opt/imupos/share/imupos/config/imupos_qos_udp.xml"]
+              "--qos", "/opt/imupos/share/imupos/config/imupos_qos.xml",
+              "--dds-profile", "network_udp"]
     healthcheck: *no-healthcheck
     depends_on:
       service:

@@ -10,6 +10,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  iproute2 util-linux  # ip and unshare: the network namespaces the DDS tests make for themselves
 )
 
 missing=()

@@ -11,38 +11,23 @@
 #include <string>
 #include <vector>
 
+#include "child_process.hpp"
+#include "dds_test_env.hpp"
+
 namespace imupos::bench {
 
-// A child process with stdout and stderr to log_path. It gets SIGTERM if this process dies
-// (PR_SET_PDEATHSIG); the destructor stops it (SIGINT, then SIGKILL after 5 s).
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& log_path);
-  ~Child();
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
+// Child processes and bounded waits: the tests' own (tests/support).
+using Child = testing::ChildProcess;
+using testing::WaitUntil;
 
-  pid_t pid() const { return pid_; }
-  bool running();
-  // SIGINT, then waits; SIGKILL after timeout. Returns the exit code (128 + signal if killed).
-  int Stop(std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
-  const std::string& log_path() const { return log_path_; }
-
- private:
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int exit_code_ = -1;
-  std::string log_path_;
-};
-
-// A DDS domain in [20, 230] that no local participant uses now: no Fast DDS shared-memory port
-// file of it and its first unicast discovery port free. Drawn at random, never one handed out
-// before by this process.
-int PickFreeDomain();
-
-// Fast DDS shared-memory port files (/dev/shm/fastrtps_port<P>, and their sem./_el locks) whose
-// port belongs to a domain (7400 + 250 * domain + [0, 250)).
-std::vector<std::string> ShmFilesOfDomain(int domain_id);
+// The DDS profile and a free domain of a benchmark: the tests' own (tests/support), so that a
+// benchmark's traffic stays on this host too.
+using testing::PickFreeDomain;
+using testing::TestDdsProfile;
+// Fast DDS shared-memory port files of a domain (tests/support's ShmPortFilesOfDomain).
+inline std::vector<std::string> ShmFilesOfDomain(int domain_id) {
+  return testing::ShmPortFilesOfDomain(domain_id);
+}
 
 // Fast DDS shared-memory files (/dev/shm/fastrtps_*, segments and ports) that no live process
 // maps (from every readable /proc/PID/maps): left behind by a participant that did not clean up.
@@ -57,8 +42,6 @@ std::size_t NewUnmappedShmFiles(const std::vector<std::string>& before);
 double ProcCpuSeconds(pid_t pid);
 // Resident set size, bytes (VmRSS of /proc/PID/status). Negative when unreadable.
 double ProcRssBytes(pid_t pid);
-
-bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
 // "nproc=2 cpu=AMD EPYC load1=0.52"-style facts about the machine, for the reports.
 int OnlineCpus();

@@ -13,7 +13,7 @@
 // The first --skip readings of each round are warm-up and not counted.
 //
 // Targets, each a fresh child process on a DDS domain of its own: the service (with
-// service.qos_profile_file the chosen profile), the bare relay (pose written from the reader's
+// service.dds_profile the chosen profile), the bare relay (pose written from the reader's
 // listener), and the relay with the service's thread hand-off (--handoff: its SampleQueue and a
 // worker). They run in alternation, --rounds times (the order rotated each round), and each
 // target's latencies are pooled, so that a change in the machine's load hits all of them alike.
@@ -108,15 +108,15 @@ struct ProbeResult {
 };
 
 // One round against whatever serves the domain. rate_hz 0: closed loop.
-ProbeResult RunProbe(int domain, double rate_hz, std::size_t count, std::size_t skip,
-                     const std::vector<imupos::core::ImuSample>& rec) {
+ProbeResult RunProbe(int domain, const std::string& dds_profile, double rate_hz, std::size_t count,
+                     std::size_t skip, const std::vector<imupos::core::ImuSample>& rec) {
   ProbeResult out;
   std::vector<std::int64_t> written_ns(count, 0);
   PoseArrivals arrivals(count);
   const std::int64_t period_ns = rec.back().t_ns - rec.front().t_ns + (rec[1].t_ns - rec[0].t_ns);
   double elapsed_s = 0.0;
   {
-    idds::Participant participant(domain, "imupos-bench-latency-probe");
+    idds::Participant participant(domain, dds_profile, "imupos-bench-latency-probe");
     fdds::DataWriter* writer = participant.MakeWriter(
         participant.MakeTopic(idds::kImuTopic, new msg::ImuPubSubType()), idds::kProfileImuWriter);
     fdds::DataReader* reader = participant.MakeReader(
@@ -246,14 +246,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "imupos-bench-latency: --count must exceed --skip\n");
     return 2;
   }
-  const std::string qos = transport == "shm" ? IMUPOS_BENCH_QOS_SHM : IMUPOS_BENCH_QOS_UDP;
+  // The benchmark's DDS profile: the tests' own (loopback), or its UDP-only twin.
+  const std::string dds_profile = ib::TestDdsProfile() + (transport == "shm" ? "" : "_udp");
   mkdir(work.c_str(), 0755);
   const std::string config_path = work + "/service_" + transport + ".yaml";
   {
     std::ofstream cfg(config_path);
-    cfg << "service:\n  qos_profile_file: \"" << qos << "\"\n  log_level: warn\n";
+    cfg << "service:\n  dds_profile: " << dds_profile << "\n  log_level: warn\n";
   }
-  idds::LoadQosProfiles(qos);
+  idds::LoadQosProfiles(idds::DefaultQosFile());
   const auto rec = ib::RealisticRecording(1000.0);
 
   std::vector<Target> targets(3);
@@ -261,9 +262,9 @@ int main(int argc, char** argv) {
   targets[0].service = true;
   targets[0].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", config_path};
   targets[1].name = "relay";
-  targets[1].argv_prefix = {IMUPOS_BENCH_RELAY_EXE, "--qos", qos};
+  targets[1].argv_prefix = {IMUPOS_BENCH_RELAY_EXE, "--dds-profile", dds_profile};
   targets[2].name = "relay_handoff";
-  targets[2].argv_prefix = {IMUPOS_BENCH_RELAY_EXE, "--qos", qos, "--handoff"};
+  targets[2].argv_prefix = {IMUPOS_BENCH_RELAY_EXE, "--dds-profile", dds_profile, "--handoff"};
 
   int failures = 0;
   std::size_t shm_left = 0;
@@ -282,7 +283,7 @@ int main(int argc, char** argv) {
       int code = 0;
       {
         ib::Child child(command, log);
-        res = RunProbe(domain, rate_hz, static_cast<std::size_t>(count),
+        res = RunProbe(domain, dds_profile, rate_hz, static_cast<std::size_t>(count),
                        static_cast<std::size_t>(skip), rec);
         code = child.Stop();
       }
@@ -310,6 +311,7 @@ int main(int argc, char** argv) {
   ib::Json json;
   json.Add("bench", "latency")
       .Add("transport", transport)
+      .Add("dds_profile", dds_profile)
       .Add("rate", closed_loop ? std::string("max") : rate_text);
   if (!closed_loop) json.Add("rate_hz", rate_hz);
   json.Add("closed_loop", closed_loop)

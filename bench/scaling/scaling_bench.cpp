@@ -131,7 +131,8 @@ struct Settings {
   double duration_s = 30.0;
   double search_duration_s = 8.0;
   std::string work = "/tmp/imupos-bench-scaling";
-  std::string qos = IMUPOS_BENCH_QOS_SHM;
+  // The benchmark's DDS profile (loopback, or loopback_udp with --udp) for every participant.
+  std::string dds_profile = ib::TestDdsProfile();
   bool relay = false;    // the bare relay instead of the service: the baseline of this machine
   bool handoff = false;  // the relay with the service's queue and worker (--relay-handoff)
 };
@@ -164,7 +165,7 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
   const std::string config_path = st.work + "/service_" + tag + ".yaml";
   {
     std::ofstream cfg(config_path);
-    cfg << "service:\n  qos_profile_file: \"" << st.qos << "\"\n  max_devices: " << kMaxDevices
+    cfg << "service:\n  dds_profile: " << st.dds_profile << "\n  max_devices: " << kMaxDevices
         << "\n  pose_rate_hz: " << st.pose_rate_hz
         << "\n  status_period_s: 0.5\n  stale_after_s: 10.0\n  release_after_s: 60.0\n"
            "  log_level: warn\n";
@@ -175,8 +176,8 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
   {
     const std::vector<std::string> command =
         st.relay ? std::vector<std::string>{IMUPOS_BENCH_RELAY_EXE,
-                                            "--qos",
-                                            st.qos,
+                                            "--dds-profile",
+                                            st.dds_profile,
                                             "--domain",
                                             std::to_string(domain),
                                             st.handoff ? "--handoff" : "--direct"}
@@ -184,7 +185,7 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
                                             "--domain", std::to_string(domain)};
     ib::Child service(command, st.work + (st.relay ? "/relay_" : "/service_") + tag + ".log");
     {
-      idds::Participant participant(domain, "imupos-bench-scaling");
+      idds::Participant participant(domain, st.dds_profile, "imupos-bench-scaling");
       const bool batched = st.batch > 1;
       fdds::DataWriter* writer =
           batched ? participant.MakeWriter(
@@ -394,7 +395,7 @@ int main(int argc, char** argv) {
     } else if (a == "--relay-handoff") {
       st.relay = st.handoff = true;
     } else if (a == "--udp") {
-      st.qos = IMUPOS_BENCH_QOS_UDP;
+      st.dds_profile = ib::TestDdsProfile() + "_udp";
     } else if (a == "--smoke") {
       smoke = true;
     } else {
@@ -420,7 +421,7 @@ int main(int argc, char** argv) {
     if (fixed < 0) max_devices = std::min<std::size_t>(max_devices, 20);
   }
   mkdir(st.work.c_str(), 0755);
-  idds::LoadQosProfiles(st.qos);
+  idds::LoadQosProfiles(idds::DefaultQosFile());
   const auto rec = ib::RealisticRecording(kDeviceRateHz);
   const double load_before = ib::LoadAverage1();
   const auto unmapped_before = ib::UnmappedFastDdsShmFiles();
@@ -481,7 +482,8 @@ int main(int argc, char** argv) {
       .Add("target", st.handoff ? "relay_handoff"
                      : st.relay ? "relay"
                                 : "service")
-      .Add("transport", st.qos == IMUPOS_BENCH_QOS_SHM ? "shm" : "udp")
+      .Add("transport", st.dds_profile == ib::TestDdsProfile() ? "shm" : "udp")
+      .Add("dds_profile", st.dds_profile)
       .Add("device_rate_hz", kDeviceRateHz)
       .Add("batch", static_cast<std::uint64_t>(st.batch))
       .Add("pose_rate_hz", st.pose_rate_hz)

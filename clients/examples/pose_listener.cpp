@@ -2,10 +2,12 @@
 // imupos/pose. Copy it to start a headset application. It uses the types generated from
 // idl/imupos.idl and Fast DDS only (no imupos library).
 //
-//   pose_listener DEVICE_ID [DOMAIN] [QOS_XML] [COUNT]
+//   pose_listener DEVICE_ID [DOMAIN] [QOS_XML] [COUNT] [DDS_PROFILE]
 // DOMAIN: default 0. QOS_XML: the service's config/imupos_qos.xml, whose imupos_pose_reader
 // profile matches the service's writer (without it: RELIABLE, keep the last 64). COUNT: exit
-// after that many poses (default: run until Ctrl-C). Exit code 0, or 1 when set-up fails.
+// after that many poses (default 0: run until Ctrl-C). DDS_PROFILE: the participant profile
+// imupos_participant_<DDS_PROFILE> of QOS_XML (default network; loopback keeps to this host).
+// Exit code 0, or 1 when set-up fails.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -30,13 +32,16 @@ extern "C" void OnSignal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: pose_listener DEVICE_ID [DOMAIN] [QOS_XML] [COUNT]\n");
+    std::fprintf(stderr,
+                 "usage: pose_listener DEVICE_ID [DOMAIN] [QOS_XML] [COUNT] [DDS_PROFILE]\n");
     return 1;
   }
   const std::string device = argv[1];
   const int domain = argc > 2 ? std::atoi(argv[2]) : 0;
   const std::string qos_file = argc > 3 ? argv[3] : "";
   const long count = argc > 4 ? std::atol(argv[4]) : 0;
+  const std::string participant_profile =
+      std::string("imupos_participant_") + (argc > 5 ? argv[5] : "network");
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
 
@@ -45,7 +50,7 @@ int main(int argc, char** argv) {
   // The service's profiles (shared-memory size, instance limits), when the file is given.
   if (!qos_file.empty() &&
       (factory->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK ||
-       factory->get_participant_qos_from_profile("imupos_participant", participant_qos) !=
+       factory->get_participant_qos_from_profile(participant_profile, participant_qos) !=
            ReturnCode_t::RETCODE_OK)) {
     std::fprintf(stderr, "pose_listener: cannot load the profiles of %s\n", qos_file.c_str());
     return 1;

@@ -50,7 +50,7 @@ constexpr const char* kUsage =
     "usage: imupos-headset [--scenario NAME --sensor bmi|stim300|ideal --seed N [--rate HZ]\n"
     "                       [--truth OUT.csv] | --csv IMU.csv]\n"
     "                      [--devices N | --device-id ID] [--speed X] [--batch K]\n"
-    "                      [--domain ID] [--qos FILE] [--wait S]\n"
+    "                      [--domain ID] [--qos FILE] [--dds-profile NAME] [--wait S]\n"
     "\n"
     "Publishes IMU readings to imupos-service, as a headset would.\n"
     "Source (default: the simulator, forward_back_1m with bmi, seed 1):\n"
@@ -69,6 +69,8 @@ constexpr const char* kUsage =
     "                   readings on imupos/imu)\n"
     "  --domain ID      DDS domain (default 0)\n"
     "  --qos FILE       QoS profile file (default: the shipped config/imupos_qos.xml)\n"
+    "  --dds-profile NAME network (default) | network_udp | loopback | loopback_udp:\n"
+    "                   where the DDS traffic may go (docs/topics.md)\n"
     "  --wait S         wait at most S s for imupos-service's reader (default 15)\n"
     "Progress goes to stderr (a bar on a terminal, plain lines otherwise), the summary to stdout.\n"
     "Exit codes: 0 all sent and acknowledged, 1 not matched / write failures / not\n"
@@ -87,6 +89,7 @@ struct Args {
   long batch = 0;  // 0: single readings
   long domain = 0;
   std::string qos;
+  std::string dds_profile = imupos::dds::kDdsProfileNetwork;
   double wait_s = 15.0;
 };
 
@@ -158,6 +161,8 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
       }
     } else if (k == "--qos") {
       a->qos = v;
+    } else if (k == "--dds-profile") {
+      a->dds_profile = v;
     } else if (k == "--wait") {
       if (!imupos::clients::ParseDouble(v, &a->wait_s) || a->wait_s < 0.0) {
         return Usage("--wait " + v + ": must be a number of seconds >= 0");
@@ -304,7 +309,7 @@ int Run(const Args& args) {
 
   const std::string qos = args.qos.empty() ? idds::DefaultQosFile() : args.qos;
   idds::LoadQosProfiles(qos);
-  idds::Participant participant(static_cast<int>(args.domain), "imupos-headset");
+  idds::Participant participant(static_cast<int>(args.domain), args.dds_profile, "imupos-headset");
   const bool batched = args.batch > 0;
   const char* topic_name = batched ? idds::kImuBatchTopic : idds::kImuTopic;
   fdds::DataWriter* writer =

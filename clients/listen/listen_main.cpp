@@ -58,7 +58,7 @@ constexpr std::size_t kMaxUnmatchedStillness = 1024;
 constexpr const char* kUsage =
     "usage: imupos-listen [--device-id ID] [--csv FILE] [--svg FILE] [--truth TRUTH.csv]\n"
     "                     [--duration S] [--until-idle S] [--period S] [--domain ID]\n"
-    "                     [--qos FILE]\n"
+    "                     [--qos FILE] [--dds-profile NAME]\n"
     "\n"
     "Shows the pose, stillness and bias of every device imupos-service publishes (or of one):\n"
     "a table refreshed in place on a terminal, plain lines every --period s otherwise.\n"
@@ -75,6 +75,8 @@ constexpr const char* kUsage =
     "  --period S        plain-line period when stdout is not a terminal (default 1)\n"
     "  --domain ID       DDS domain (default 0)\n"
     "  --qos FILE        QoS profile file (default: the shipped config/imupos_qos.xml)\n"
+    "  --dds-profile NAME network (default) | network_udp | loopback | loopback_udp:\n"
+    "                    where the DDS traffic may go (docs/topics.md)\n"
     "SIGINT/SIGTERM end it cleanly (files written). Exit codes: 0 done, 1 file error,\n"
     "2 usage error, 3 DDS set-up failed.\n";
 
@@ -88,6 +90,7 @@ struct Args {
   double period_s = 1.0;
   long domain = 0;
   std::string qos;
+  std::string dds_profile = imupos::dds::kDdsProfileNetwork;
 };
 
 int Usage(const std::string& message) {
@@ -130,6 +133,8 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
       }
     } else if (k == "--qos") {
       a->qos = v;
+    } else if (k == "--dds-profile") {
+      a->dds_profile = v;
     } else {
       return Usage("unknown argument '" + k + "'");
     }
@@ -466,7 +471,7 @@ int Run(const Args& args) {
   const std::string qos = args.qos.empty() ? idds::DefaultQosFile() : args.qos;
   idds::LoadQosProfiles(qos);
   {
-    idds::Participant participant(static_cast<int>(args.domain), "imupos-listen");
+    idds::Participant participant(static_cast<int>(args.domain), args.dds_profile, "imupos-listen");
     const auto mask = fdds::StatusMask::data_available();
     fdds::DataReader* pose_reader =
         participant.MakeReader(participant.MakeTopic(idds::kPoseTopic, new msg::PosePubSubType()),

@@ -10,6 +10,7 @@ service:
   # send the data through shared memory segments the other side cannot see: discovery works,
   # nothing arrives. On a bridge network SHM is not chosen today, but the same configuration has
   # to keep working when the service moves to the host network to meet real headsets.
-  # The path is the installed copy of config/imupos_qos_udp.xml; compose mounts the repository's
+  # The path is the installed copy of config/imupos_qos.xml; compose mounts the repository's
   # config/ over that directory, so edits there apply without a rebuild.
-  qos_profile_file: /opt/imupos/share/imupos/config/imupos_qos_udp.xml
+  qos_profile_file: /opt/imupos/share/imupos/config/imupos_qos.xml
+  dds_profile: network_udp

@@ -27,9 +27,12 @@ constexpr int kExitConfig = 2;
 constexpr int kExitDds = 3;
 
 constexpr const char* kUsage =
-    "usage: imupos-service [--config FILE] [--domain ID] [--service-id NAME] [--print-config]\n"
+    "usage: imupos-service [--config FILE] [--domain ID] [--dds-profile NAME] [--service-id NAME]\n"
+    "                      [--print-config]\n"
     "  --config FILE      YAML configuration (default: the built-in defaults)\n"
     "  --domain ID        DDS domain id, overrides service.domain_id\n"
+    "  --dds-profile NAME network | network_udp | loopback | loopback_udp (or a profile of the\n"
+    "                     QoS file's own), overrides service.dds_profile\n"
     "  --service-id NAME  key of the imupos/status topic (default imupos)\n"
     "  --print-config     print the effective configuration and exit\n"
     "exit codes: 0 clean stop on SIGINT/SIGTERM, 1 internal error, 2 bad command line or\n"
@@ -39,6 +42,7 @@ struct Args {
   std::string config_file;
   bool domain_given = false;
   int domain_id = 0;
+  std::string dds_profile;  // empty: service.dds_profile
   std::string service_id = "imupos";
   bool print_config = false;
 };
@@ -73,6 +77,10 @@ bool ParseArgs(int argc, char** argv, Args* args, bool* help) {
       }
       args->domain_given = true;
       args->domain_id = static_cast<int>(id);
+    } else if (arg == "--dds-profile") {
+      const char* v = value("--dds-profile");
+      if (v == nullptr) return false;
+      args->dds_profile = v;
     } else if (arg == "--service-id") {
       const char* v = value("--service-id");
       if (v == nullptr) return false;
@@ -114,6 +122,7 @@ int main(int argc, char** argv) {
   }
   cfg::Config config = loaded.config;
   if (args.domain_given) config.service.domain_id = args.domain_id;
+  if (!args.dds_profile.empty()) config.service.dds_profile = args.dds_profile;
   if (config.service.qos_profile_file.empty()) {
     config.service.qos_profile_file = idds::DefaultQosFile();
   }

@@ -33,3 +33,6 @@ set_tests_properties(clients.DemoListenerCsvEqualsReplay PROPERTIES FIXTURES_REQ
 add_custom_target(imupos_clients_test_deps ALL
   DEPENDS imupos-service imupos-headset imupos-listen imupos-pose-listener imupos-eval
           imupos-replay imupos-sim)
+
+# Watched by the loopback guard (tests/support).
+imupos_guard_dds_tests()

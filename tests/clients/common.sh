@@ -2,16 +2,17 @@
 # shared-memory check. Sourced; expects BUILD_DIR, IMUPOS_SOURCE_DIR and WORK_DIR.
 set -euo pipefail
 : "${BUILD_DIR:?}" "${IMUPOS_SOURCE_DIR:?}" "${WORK_DIR:?}"
-service_exe="$BUILD_DIR/service/app/imupos-service"
-headset_exe="$BUILD_DIR/clients/imupos-headset"
-listen_exe="$BUILD_DIR/clients/imupos-listen"
-example_exe="$BUILD_DIR/clients/imupos-pose-listener"
+# The DDS profile of every program these tests start (IMUPOS_DDS_PROFILE, default loopback:
+# nothing leaves this host), and the programs with it: use these, never the bare binaries.
+source "$IMUPOS_SOURCE_DIR/scripts/lib/dds.sh"
+service_cmd=("$BUILD_DIR/service/app/imupos-service" --dds-profile "$imupos_dds_profile")
+headset_cmd=("$BUILD_DIR/clients/imupos-headset" --dds-profile "$imupos_dds_profile")
+listen_cmd=("$BUILD_DIR/clients/imupos-listen" --dds-profile "$imupos_dds_profile")
+example_exe="$BUILD_DIR/clients/imupos-pose-listener"  # DDS_PROFILE is its 5th argument
 qos_file="$IMUPOS_SOURCE_DIR/config/imupos_qos.xml"
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-# The first domain from $1 up to 19 with no Fast DDS shared-memory port file (ports
-# 7400 + 250 d .. + 249); tests/integration draws from [20, 230].
 # The Fast DDS shared-memory files of this test: those its processes map (noted while they run,
 # as other tests on this host create their own) and the port files of its domain.
 test_shm=()
@@ -19,15 +20,6 @@ note_shm() {
   local pid
   for pid in "$@"; do
     test_shm+=($(grep -o '/dev/shm/fastrtps_[^ ]*' "/proc/$pid/maps" 2>/dev/null | sort -u || true))
-  done
-}
-domain_port_files() {
-  local first=$((7400 + 250 * $1)) f port
-  for f in /dev/shm/fastrtps_port*; do
-    [ -e "$f" ] || continue
-    port="${f#/dev/shm/fastrtps_port}"
-    port="${port%_el}"
-    if [ "$port" -ge "$first" ] 2>/dev/null && [ "$port" -lt $((first + 250)) ]; then echo "$f"; fi
   done
 }
 
@@ -46,19 +38,19 @@ stop_all() {
 # After stop_all: none of this test's shared-memory files is left ($1: its domain).
 check_shm() {
   local stale f
-  stale="$(domain_port_files "$1")"
+  stale="$(imupos_domain_shm_port_files "$1")"
   for f in "${test_shm[@]}"; do [ -e "$f" ] && stale="$stale $f"; done
   [ -z "${stale// /}" ] || fail "shared-memory files left behind: $(echo $stale)"
   return 0
 }
 trap stop_all EXIT
 
-# The first domain from $1 up to 19 (then from 5) with no Fast DDS shared-memory port file;
+# The first domain from $1 up to 19 (then from 5) that no participant on this host uses;
 # tests/integration draws from [20, 230].
 pick_domain() {
   local d
   for d in $(seq "$1" 19) $(seq 5 "$1"); do
-    [ -z "$(domain_port_files "$d")" ] && { echo "$d"; return; }
+    imupos_domain_in_use "$d" || { echo "$d"; return; }
   done
   fail "no free DDS domain in [5, 19]"
 }

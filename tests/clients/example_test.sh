@@ -6,13 +6,13 @@ domain="$(pick_domain "$1")"
 work="$WORK_DIR/example"
 rm -rf "$work"
 mkdir -p "$work"
-"$service_exe" --domain "$domain" >"$work/service.log" 2>&1 &
+"${service_cmd[@]}" --domain "$domain" >"$work/service.log" 2>&1 &
 test_pids+=($!)
-"$example_exe" headset-0 "$domain" "$qos_file" 50 >"$work/example.log" 2>&1 &
+"$example_exe" headset-0 "$domain" "$qos_file" 50 "$imupos_dds_profile" >"$work/example.log" 2>&1 &
 example_pid=$!
 test_pids+=($example_pid)
 sleep 2  # discovery: the example says nothing until it receives
-"$headset_exe" --domain "$domain" --scenario forward_1m --sensor stim300 --speed 1 \
+"${headset_cmd[@]}" --domain "$domain" --scenario forward_1m --sensor stim300 --speed 1 \
   >"$work/headset.log" 2>&1 &
 test_pids+=($!)
 code=0

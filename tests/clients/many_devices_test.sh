@@ -9,16 +9,16 @@ domain="$(pick_domain "$1")"
 work="$WORK_DIR/many"
 rm -rf "$work"
 mkdir -p "$work"
-"$service_exe" --config "$IMUPOS_SOURCE_DIR/config/imupos.yaml" --domain "$domain" \
+"${service_cmd[@]}" --config "$IMUPOS_SOURCE_DIR/config/imupos.yaml" --domain "$domain" \
   >"$work/service.log" 2>&1 &
 test_pids+=($!)
-"$listen_exe" --domain "$domain" --until-idle 2 --duration 60 --svg "$work/all.svg" \
+"${listen_cmd[@]}" --domain "$domain" --until-idle 2 --duration 60 --svg "$work/all.svg" \
   >"$work/listen.out" 2>"$work/listen.log" &
 listen_pid=$!
 test_pids+=($listen_pid)
 wait_for_line "$work/listen.log" "matched a writer" 30
 code=0
-"$headset_exe" --domain "$domain" --devices 4 --batch 16 --speed 4 --scenario forward_1m \
+"${headset_cmd[@]}" --domain "$domain" --devices 4 --batch 16 --speed 4 --scenario forward_1m \
   --sensor stim300 >"$work/headset.out" 2>"$work/headset.log" || code=$?
 cat "$work/headset.out"
 [ "$code" -eq 0 ] || fail "imupos-headset exited with $code: $(tail -3 "$work/headset.log")"

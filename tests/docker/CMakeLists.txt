@@ -55,3 +55,6 @@ set_tests_properties(docker.compose_config docker.udp_profile_loopback docker.di
 set_tests_properties(docker.build_in_image PROPERTIES TIMEOUT 2400)
 
 add_dependencies(imupos_compose_check imupos-service imupos-headset imupos-listen imupos-replay)
+
+# Watched by the loopback guard (tests/support).
+imupos_guard_dds_tests()

@@ -19,8 +19,7 @@ IMUPOS_IMAGE_BUILD_DIR="$work/build" IMUPOS_IMAGE_PREFIX="$prefix" "$docker_dir/
 tail -n 3 "$work/build.log"
 
 for f in bin/imupos-service bin/imupos-headset bin/imupos-listen bin/imupos-replay \
-         share/imupos/config/imupos.yaml share/imupos/config/imupos_qos.xml \
-         share/imupos/config/imupos_qos_udp.xml; do
+         share/imupos/config/imupos.yaml share/imupos/config/imupos_qos.xml; do
   [ -e "$prefix/$f" ] || fail "the install tree lacks $f (an install() rule is missing)"
 done
 echo "installed: $(cd "$prefix" && find . -type f | sort | tr '\n' ' ')"

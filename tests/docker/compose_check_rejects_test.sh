@@ -21,7 +21,7 @@ Reject() {  # DESCRIPTION SED_EXPRESSION
 Reject "YAML syntax error" 's/^services:$/services: [/'
 Reject "misspelt service key" 's/^    healthcheck: \*no-healthcheck$/    healthcheck_: *no-healthcheck/'
 Reject "a bind mount that does not exist" 's|\./config/imupos-container.yaml:|./config/missing.yaml:|'
-Reject "a QoS path in no mount" 's|/opt/imupos/share/imupos/config/imupos_qos_udp.xml|/opt/other/imupos_qos_udp.xml|'
+Reject "a QoS path in no mount" '0,/\/opt\/imupos\/share\/imupos\/config\/imupos_qos.xml/s||/opt/other/imupos_qos.xml|'
 Reject "a program not in the image" 's/"imupos-listen", "--period"/"imupos-lsten", "--period"/'
 Reject "a shell-form command" 's/^    command: \["fast-discovery-server".*/    command: fast-discovery-server -i 0/'
 Reject "depends_on an unknown service" 's/^      service:$/      servce:/'

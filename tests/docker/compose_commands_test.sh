@@ -8,12 +8,14 @@
 #   imupos-listen    run with the same arguments on an empty domain and --duration 0.5: exit 0
 #   fast-discovery-server  every option is in its --help; it starts with them (port replaced)
 #   imupos-healthcheck     valid sh; its domain is the service's
-# and the services agree: one domain, one QoS file, one ROS_DISCOVERY_SERVER setting.
+# and the services agree: one domain, one QoS file, one DDS profile, one ROS_DISCOVERY_SERVER
+# setting. Run in a network namespace of its own (the profiles are the containers').
 #
 #   compose_commands_test.sh build-tree DOMAIN
 #   compose_commands_test.sh install PREFIX DOMAIN    (the binaries of an install tree)
 test_name="compose_commands_${1:-}"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+InOwnNetns "$0" "$@"
 
 mode="${1:?build-tree or install}"
 if [ "$mode" = install ]; then
@@ -61,6 +63,7 @@ ValueOf() {
 
 domains=()
 qos_files=()
+dds_profiles=()
 seen=()
 while IFS=$'\t' read -r -a f; do
   service="${f[0]}" kind="${f[1]}"
@@ -80,6 +83,7 @@ while IFS=$'\t' read -r -a f; do
       echo "   accepted (--print-config); QoS $container_qos -> $host_qos_file"
       domains+=("$(ValueOf --domain "${args[@]}")")
       qos_files+=("$host_qos_file")
+      dds_profiles+=("$(sed -n 's/^  dds_profile: *"\{0,1\}\([a-z0-9_]*\).*/\1/p' "$work/$service.print")")
       ;;
     imupos-headset)
       FlagsInHelp "$("$program" --help)" "${args[@]}"
@@ -92,6 +96,7 @@ while IFS=$'\t' read -r -a f; do
       echo "   accepted (reached the wait for a reader, exit 1 on an empty domain as expected)"
       domains+=("$(ValueOf --domain "${args[@]}")")
       qos_files+=("$(ValueOf --qos "${args[@]}")")
+      dds_profiles+=("$(ValueOf --dds-profile "${args[@]}")")
       ;;
     imupos-listen)
       FlagsInHelp "$("$program" --help)" "${args[@]}"
@@ -101,6 +106,7 @@ while IFS=$'\t' read -r -a f; do
       echo "   accepted (ran 0.5 s on an empty domain, exit 0)"
       domains+=("$(ValueOf --domain "${args[@]}")")
       qos_files+=("$(ValueOf --qos "${args[@]}")")
+      dds_profiles+=("$(ValueOf --dds-profile "${args[@]}")")
       ;;
     fast-discovery-server)
       FlagsInHelp "$("$program" --help 2>&1)" "${args[@]}"
@@ -140,9 +146,12 @@ done
   || fail "the health check looks at domain $health_domain, the service runs on ${domains[0]}"
 [ "$(printf '%s\n' "${qos_files[@]}" | sort -u | wc -l)" -eq 1 ] \
   || fail "the participants use different QoS files: ${qos_files[*]}"
+[ "${#dds_profiles[@]}" -eq 3 ] && [ -n "${dds_profiles[0]}" ] \
+  && [ "$(printf '%s\n' "${dds_profiles[@]}" | sort -u | wc -l)" -eq 1 ] \
+  || fail "the participants use different DDS profiles: '${dds_profiles[*]}'"
 for s in service headset listen; do
   v="$(EnvOf "$work/commands" "$s" ROS_DISCOVERY_SERVER)"
   [ "$v" = '${IMUPOS_DISCOVERY_SERVER:-}' ] \
     || fail "service $s: ROS_DISCOVERY_SERVER is '$v', not \${IMUPOS_DISCOVERY_SERVER:-} like the others"
 done
-pass "compose.yaml: every file, binary, option and configuration it names exists and is accepted (domain ${domains[0]}, QoS ${qos_files[0]})"
+pass "compose.yaml: every file, binary, option and configuration it names exists and is accepted (domain ${domains[0]}, QoS ${qos_files[0]}, DDS profile ${dds_profiles[0]})"

@@ -9,11 +9,12 @@
 domain="${1:?DOMAIN}"
 other="${2:?OTHER_DOMAIN}"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+InOwnNetns "$0" "$@"
 check="$docker_dir/healthcheck.sh"
 
 Health() { IMUPOS_HEALTH_PID="$1" sh "$check" "$2" >"$work/health.out" 2>&1; }
 
-printf 'service:\n  qos_profile_file: "%s"\n' "$IMUPOS_SOURCE_DIR/config/imupos_qos_udp.xml" >"$work/service.yaml"
+printf 'service:\n  dds_profile: network_udp\n' >"$work/service.yaml"  # the container's
 Start service.log "$IMUPOS_BIN_SERVICE" --config "$work/service.yaml" --domain "$domain"
 service_pid=$started
 

@@ -4,6 +4,29 @@
 set -euo pipefail
 
 : "${IMUPOS_SOURCE_DIR:?set by ctest}" "${IMUPOS_DOCKER_WORK:?set by ctest}"
+
+# InOwnNetns "$0" "$@": a test that runs DDS programs with the container profiles (network,
+# network_udp: every interface, multicast) calls this first. It runs the test again in a network
+# namespace of its own holding only lo, so "every interface" is loopback and nothing the
+# programs send can leave this host (the loopback guard counts such a process as contained). A
+# test here stands for a container network, and this one is made by the test itself. Skips when
+# namespaces cannot be made (not root).
+InOwnNetns() {
+  [ "${IMUPOS_IN_OWN_NETNS:-}" = 1 ] && return 0
+  if ! unshare -n true 2>/dev/null; then
+    echo "SKIP: cannot make a network namespace (unshare -n needs root): the container profiles are not run on this host's network"
+    exit 77
+  fi
+  local script="$1"
+  shift
+  # lo, and a veth pair standing for a container's eth0 (Fast DDS's "every interface" leaves out
+  # loopback where it can, and a discovery server listening on 0.0.0.0 needs one other).
+  exec unshare -n -- bash -c 'ip link set lo up &&
+      ip link add imupos-c0 type veth peer name imupos-c1 &&
+      ip addr add 10.231.0.1/24 dev imupos-c0 && ip addr add 10.231.0.2/24 dev imupos-c1 &&
+      ip link set imupos-c0 up && ip link set imupos-c1 up &&
+      IMUPOS_IN_OWN_NETNS=1 exec bash "$@"' bash "$script" "$@"
+}
 docker_dir="$IMUPOS_SOURCE_DIR/docker"
 compose_file="$docker_dir/compose.yaml"
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The compose topology on loopback: imupos-service, imupos-headset and imupos-listen as separate
 # processes, with the commands of docker/compose.yaml (taken from it by the compose checker,
-# container paths mapped to this host), on a DDS domain of this test's own. Appended to them:
+# container paths mapped to this host), on a DDS domain of this test's own, in a network namespace
+# of its own (only lo: the container profiles' "every interface"). Appended to them:
 # --domain (all), --speed 4 (headset: 17 s of data in about 4 s), --csv,
 # --until-idle and --duration (listen: to count what arrived and end by itself).
 #
@@ -19,6 +20,7 @@ mode="${1:?udp or discovery}"
 domain="${2:?DOMAIN}"
 test_name="topology_${mode}"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+InOwnNetns "$0" "$@"
 
 mapfile -t maps < <(ImageMaps "$IMUPOS_BIN_SERVICE" "$IMUPOS_BIN_HEADSET" "$IMUPOS_BIN_LISTEN" \
                               "$IMUPOS_BIN_REPLAY" "$IMUPOS_SOURCE_DIR/config")
@@ -116,13 +118,12 @@ if [ "$mode" = udp ]; then
   [ "$shm" = "service 0, headset 0, listen 0" ] \
     || fail "a participant mapped shared memory with the container profile: $shm"
 
-  # The control: the same probe does see shared memory with the shipped default profile.
-  sed "s|^  qos_profile_file: .*|  qos_profile_file: \"$IMUPOS_SOURCE_DIR/config/imupos_qos.xml\"|" \
-    "$work/service.yaml" >"$work/service-default-qos.yaml"
-  Start control-service.log "${service_cmd[0]}" --config "$work/service-default-qos.yaml" --domain "$domain"
+  # The control: the same probe does see shared memory with the default DDS profile (network).
+  Start control-service.log "${service_cmd[0]}" --config "$work/service.yaml" --domain "$domain" \
+    --dds-profile network
   control_service=$started
   sleep 1
-  Start control-headset.log "$IMUPOS_BIN_HEADSET" --domain "$domain" --qos "$IMUPOS_SOURCE_DIR/config/imupos_qos.xml" --wait 20
+  Start control-headset.log "$IMUPOS_BIN_HEADSET" --domain "$domain" --dds-profile network --wait 20
   control_headset=$started
   for _ in $(seq 100); do grep -q "sending" "$work/control-headset.log" && break; sleep 0.1; done
   sleep 1

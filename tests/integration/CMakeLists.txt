@@ -7,7 +7,7 @@
 add_library(imupos_itest_common STATIC itest_common.cpp)
 target_include_directories(imupos_itest_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imupos_itest_common PUBLIC imupos::dds imupos::sim imupos::config imupos::io
-                      PRIVATE imupos::build_flags)
+                      imupos_test_support PRIVATE imupos::build_flags)
 
 add_executable(imupos-itest-pub itest_pub_main.cpp)
 target_link_libraries(imupos-itest-pub PRIVATE imupos_itest_common imupos::build_flags)
@@ -48,6 +48,8 @@ foreach(name
     BadConfigurationStopsStartup
     DevicesBeyondMaximumRefusedAndSilentOnesReleased
     UdpOnlyProfileGivesTheSameOutputs
+    EveryDdsSocketStaysOnLoopback
+    LoopbackGuardNamesTheNetworkProfilesSockets
     WorkerAllocatesNothingPerSampleOnceWarm
     SampleToPoseLatency)
   add_test(NAME integration.${name}
@@ -55,6 +57,8 @@ foreach(name
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
                        RESOURCE_LOCK imupos_integration)
 endforeach()
+
+imupos_guard_dds_tests()
 
 # The conversion round trip (no DDS traffic) lives with the unit tests.
 if(EXISTS ${PROJECT_SOURCE_DIR}/tests/unit/dds/CMakeLists.txt AND NOT TARGET imupos_dds_unit_tests)

@@ -20,6 +20,7 @@
 #include "imupos/config/config.hpp"
 #include "imupos/io/csv.hpp"
 #include "itest_common.hpp"
+#include "loopback_guard.hpp"
 
 namespace imupos::itest {
 namespace {
@@ -69,6 +70,7 @@ class ServiceTest : public ::testing::Test {
     domain_ = Domain(domain_offset);
     config_path_ = dir_ + "/config.yaml";
     std::ofstream(config_path_) << "service:\n  domain_id: " << domain_
+                                << "\n  dds_profile: " << service_dds_profile_
                                 << "\n  status_period_s: " << status_period_s
                                 << "\n  log_level: info\n"
                                 << service_lines << other_sections;
@@ -87,6 +89,9 @@ class ServiceTest : public ::testing::Test {
   }
 
   Collector& collector() { return *collectors_.front(); }
+
+  // The service's DDS profile (StartService): the tests' own unless a test needs another.
+  std::string service_dds_profile_ = TestDdsProfile();
 
   ChildProcess& StartPublisher(const std::vector<StreamSpec>& streams,
                                const std::vector<std::string>& extra = {}) {
@@ -490,7 +495,8 @@ TEST_F(ServiceTest, BurstAtTenTimesNominalRateReportsLosses) {
 TEST_F(ServiceTest, BadConfigurationStopsStartup) {
   const std::string path = dir_ + "/bad.yaml";
   std::ofstream(path) << "service:\n  max_devices: 0\n  pose_rat_hz: 10\n";
-  ChildProcess p({IMUPOS_SERVICE_EXE, "--config", path}, dir_ + "/service.log");
+  ChildProcess p({IMUPOS_SERVICE_EXE, "--config", path, "--dds-profile", TestDdsProfile()},
+                 dir_ + "/service.log");
   EXPECT_EQ(p.Wait(seconds(10)), 2);
   const std::string log = p.Log();
   std::string rule;
@@ -506,7 +512,8 @@ TEST_F(ServiceTest, BadConfigurationStopsStartup) {
   // A QoS profile file that cannot be loaded is a configuration error too.
   const std::string qos = dir_ + "/qos.yaml";
   std::ofstream(qos) << "service:\n  qos_profile_file: " << dir_ << "/missing.xml\n";
-  ChildProcess q({IMUPOS_SERVICE_EXE, "--config", qos}, dir_ + "/service_qos.log");
+  ChildProcess q({IMUPOS_SERVICE_EXE, "--config", qos, "--dds-profile", TestDdsProfile()},
+                 dir_ + "/service_qos.log");
   EXPECT_EQ(q.Wait(seconds(10)), 2);
   EXPECT_NE(q.Log().find("service.qos_profile_file = " + dir_ + "/missing.xml"), std::string::npos)
       << q.Log();
@@ -515,8 +522,10 @@ TEST_F(ServiceTest, BadConfigurationStopsStartup) {
 // 8. Devices beyond service.max_devices are refused and counted; silent devices go stale, then
 // are released (estimator freed, their state disposed).
 TEST_F(ServiceTest, DevicesBeyondMaximumRefusedAndSilentOnesReleased) {
+  // Silence thresholds well above any stall of a loaded machine (a publisher descheduled for
+  // release_after_s mid-stream would free a slot for a device that must be refused).
   ASSERT_NO_FATAL_FAILURE(
-      StartService(7, "  max_devices: 4\n  stale_after_s: 0.6\n  release_after_s: 1.5\n"));
+      StartService(7, "  max_devices: 4\n  stale_after_s: 1.0\n  release_after_s: 4.0\n"));
   std::vector<StreamSpec> specs;
   for (int i = 0; i < 6; ++i) {
     specs.push_back(Device("cap" + std::to_string(i), 70 + i));
@@ -535,7 +544,7 @@ TEST_F(ServiceTest, DevicesBeyondMaximumRefusedAndSilentOnesReleased) {
   EXPECT_EQ(collector().Poses("cap5").size(), 0u);
   // Silence: stale, then released.
   ASSERT_TRUE(
-      WaitUntil([&] { return collector().LastStatus().devices_released() == 4; }, seconds(10)));
+      WaitUntil([&] { return collector().LastStatus().devices_released() == 4; }, seconds(30)));
   s = collector().LastStatus();
   EXPECT_EQ(s.devices_active(), 0u);
   EXPECT_EQ(s.received_total(), 4 * per_device) << "released devices stay in the totals";
@@ -546,10 +555,11 @@ TEST_F(ServiceTest, DevicesBeyondMaximumRefusedAndSilentOnesReleased) {
 }
 
 // The UDP-only profile (containers without a shared /dev/shm): the service talks to the others
-// over UDPv4 alone, with the same results.
+// over UDPv4 alone, with the same results. The UDP-only twin of the tests' profile: loopback_udp
+// (network_udp if IMUPOS_DDS_PROFILE is network).
 TEST_F(ServiceTest, UdpOnlyProfileGivesTheSameOutputs) {
-  ASSERT_NO_FATAL_FAILURE(StartService(10, std::string("  qos_profile_file: ") + IMUPOS_SOURCE_DIR +
-                                               "/config/imupos_qos_udp.xml\n"));
+  service_dds_profile_ = TestDdsProfile() + "_udp";
+  ASSERT_NO_FATAL_FAILURE(StartService(10));
   const StreamSpec spec = Device("udp", 12);
   const auto readings = BuildStream(spec);
   ASSERT_NO_FATAL_FAILURE(RunPublisher({spec}, {"--pace", "4"}));
@@ -561,6 +571,81 @@ TEST_F(ServiceTest, UdpOnlyProfileGivesTheSameOutputs) {
   }
   service_->Signal(SIGTERM);
   EXPECT_EQ(service_->Wait(seconds(10)), 0);
+}
+
+// The loopback guard's direct check: while readings and poses flow, the service, a publisher and
+// this test's own subscriber each hold UDP sockets, every one bound to a loopback address, and no
+// multicast group has been joined off loopback since the test began. (guard.report judges the
+// same for every process of the DDS tiers, from a watcher that runs beside them.)
+TEST_F(ServiceTest, EveryDdsSocketStaysOnLoopback) {
+  const std::vector<testing::MulticastGroup> before = testing::OffLoopbackGroupsOf(getpid());
+  ASSERT_NO_FATAL_FAILURE(StartService(12));
+  StreamSpec spec = Device("guard", 13);
+  spec.rest_s = 6.0;
+  ChildProcess& pub = StartPublisher({spec}, {"--pace", "1"});
+  ASSERT_TRUE(WaitUntil([&] { return collector().PoseCount("guard") > 100 || !pub.running(); },
+                        seconds(20)));
+  ASSERT_TRUE(pub.running()) << "the publisher ended before the look: " << pub.Log();
+  for (const pid_t pid : {service_->pid(), pub.pid(), getpid()}) {
+    const testing::ProcessReport r = testing::InspectProcess(pid, /*strict=*/true);
+    ASSERT_TRUE(r.readable) << "pid " << pid;
+    EXPECT_GT(r.udp_sockets, 0u) << r.name << ": no UDP socket seen, the check proves nothing";
+    for (const std::string& v : r.violations) ADD_FAILURE() << v;
+    std::cout << r.name << " (pid " << pid << "): " << r.udp_sockets
+              << " UDP sockets, all on loopback\n";
+  }
+  for (const testing::MulticastGroup& g : testing::OffLoopbackGroupsOf(getpid())) {
+    EXPECT_NE(std::find(before.begin(), before.end(), g), before.end())
+        << "multicast group " << g.group << " joined on " << g.device << " during the test";
+  }
+  ASSERT_EQ(pub.Wait(seconds(60)), 0) << pub.Log();
+  StopServiceAndCheckClean();
+}
+
+// The guard can fail: the network profile, run where it can do no harm (a network namespace of
+// this test's own, holding lo and a veth pair with no route off it), binds its multicast
+// discovery socket to 0.0.0.0 and joins 239.255.0.1 on the veth interface, and the strict check
+// names both. The non-strict check calls that process contained. Needs root (unshare -n).
+TEST_F(ServiceTest, LoopbackGuardNamesTheNetworkProfilesSockets) {
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "unshare -n is not permitted here (needs root): the negative check is skipped";
+  }
+  const int domain = Domain(13);
+  const std::string script =
+      "ip link set lo up && ip link add imupos-v0 type veth peer name imupos-v1 && "
+      "ip addr add 10.231.0.1/24 dev imupos-v0 && ip link set imupos-v0 up && "
+      "ip link set imupos-v1 up && exec " +
+      std::string(IMUPOS_SERVICE_EXE) + " --dds-profile network --domain " +
+      std::to_string(domain) + " --service-id guard-negative";
+  ChildProcess contained({"unshare", "-n", "--", "sh", "-c", script}, dir_ + "/contained.log");
+  testing::ProcessReport strict;
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        strict = testing::InspectProcess(contained.pid(), /*strict=*/true);
+        return (strict.name == "imupos-service" && strict.udp_sockets >= 3) || !contained.running();
+      },
+      seconds(15)))
+      << contained.Log();
+  ASSERT_TRUE(contained.running()) << contained.Log();
+  EXPECT_TRUE(strict.own_netns);
+  EXPECT_FALSE(strict.netns_has_route_off_host);
+  const std::string multicast_port = ":" + std::to_string(testing::FirstPortOfDomain(domain));
+  bool named = false;
+  for (const std::string& v : strict.violations) {
+    named = named || (v.find("imupos-service (pid " + std::to_string(contained.pid()) + ")") == 0 &&
+                      v.find("0.0.0.0" + multicast_port) != std::string::npos);
+  }
+  EXPECT_TRUE(named) << "no violation names the service and 0.0.0.0" << multicast_port;
+  const auto groups = testing::OffLoopbackGroupsOf(contained.pid());
+  EXPECT_NE(
+      std::find(groups.begin(), groups.end(), testing::MulticastGroup{"imupos-v0", "239.255.0.1"}),
+      groups.end())
+      << "the network profile's discovery group on the veth interface";
+  EXPECT_TRUE(testing::InspectProcess(contained.pid()).violations.empty())
+      << "a namespace without a route off the host is contained";
+  contained.Signal(SIGTERM);
+  EXPECT_EQ(contained.Wait(seconds(10)), 0) << contained.Log();
+  EXPECT_TRUE(WaitUntil([&] { return ShmPortFilesOfDomain(domain).empty(); }, seconds(5)));
 }
 
 // No allocation per sample in imupos code once a device is warm: the service worker's
@@ -580,7 +665,20 @@ TEST_F(ServiceTest, WorkerAllocatesNothingPerSampleOnceWarm) {
     spec.rest_s = rest_s;
     const auto readings = BuildStream(spec);
     ASSERT_NO_FATAL_FAILURE(RunPublisher({spec}, {"--pace", "8"}));
-    ASSERT_NO_FATAL_FAILURE(ExpectOutputs("alloc", ComputeExpected("alloc", readings, config_)));
+    // Every reading processed: the last pose has arrived. (Only the last: on a loaded machine
+    // this test's subscriber may lose older poses to the writer's KEEP_LAST history, which the
+    // allocation count does not depend on; the last stays in that history until acknowledged.
+    // The outputs themselves are checked bit for bit by the tests above.)
+    const Expected expected = ComputeExpected("alloc", readings, config_);
+    ASSERT_FALSE(expected.poses.empty());
+    const auto last_seq = expected.poses.back().source_seq();
+    ASSERT_TRUE(WaitUntil(
+        [&] {
+          const auto poses = collector().Poses("alloc");
+          return !poses.empty() && poses.back().source_seq() == last_seq;
+        },
+        seconds(30)))
+        << collector().PoseCount("alloc") << " poses, not the last of " << expected.poses.size();
     StopServiceAndCheckClean();
     unsigned long long n = 0;
     unsigned long long m = 0;

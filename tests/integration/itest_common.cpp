@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -19,6 +21,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "dds_test_env.hpp"
 #include "imupos/core/estimator.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
@@ -266,72 +269,6 @@ std::string Diff(const msg::Stillness& a, const msg::Stillness& b) {
 
 // --- Processes ---
 
-ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path,
-                           const std::vector<std::string>& env)
-    : log_path_(log_path) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t parent = getpid();
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
-    // The child: never outlive the test (SIGTERM lets the service shut down cleanly).
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
-    execv(args[0], args.data());
-    _exit(127);
-  }
-}
-
-ChildProcess::~ChildProcess() {
-  if (pid_ <= 0 || exited_) return;
-  Signal(SIGTERM);
-  if (Wait(std::chrono::milliseconds(5000)) < 0) {
-    Signal(SIGKILL);
-    Wait(std::chrono::milliseconds(5000));
-  }
-}
-
-bool ChildProcess::running() {
-  if (exited_) return false;
-  return Wait(std::chrono::milliseconds(0)) < 0;
-}
-
-void ChildProcess::Signal(int sig) {
-  if (pid_ > 0 && !exited_) kill(pid_, sig);
-}
-
-int ChildProcess::Wait(std::chrono::milliseconds timeout) {
-  if (exited_) return exit_code_;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (true) {
-    int status = 0;
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      exited_ = true;
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return exit_code_;
-    }
-    if (std::chrono::steady_clock::now() >= deadline) return -1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-}
-
-std::string ChildProcess::Log() const {
-  std::ifstream in(log_path_);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<std::string> MappedShmFiles(pid_t pid) {
   std::vector<std::string> out;
   std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
@@ -349,70 +286,9 @@ std::vector<std::string> MappedShmFiles(pid_t pid) {
   return out;
 }
 
-std::vector<std::string> ShmPortFilesOfDomain(int domain_id) {
-  std::vector<std::string> out;
-  const int first = 7400 + 250 * domain_id;
-  DIR* dir = opendir("/dev/shm");
-  if (dir == nullptr) return out;
-  while (dirent* e = readdir(dir)) {
-    const std::string name = e->d_name;
-    const std::string prefix = "fastrtps_port";
-    if (name.rfind(prefix, 0) != 0) continue;
-    const int port = std::atoi(name.c_str() + prefix.size());
-    if (port >= first && port < first + 250) out.push_back("/dev/shm/" + name);
-  }
-  closedir(dir);
-  return out;
-}
-
 bool FileExists(const std::string& path) {
   struct stat st {};
   return stat(path.c_str(), &st) == 0;
-}
-
-namespace {
-
-// Whether a UDP port is bound on this host (/proc/net/udp and udp6, ports in hex).
-bool UdpPortBound(int port) {
-  for (const char* table : {"/proc/net/udp", "/proc/net/udp6"}) {
-    std::ifstream in(table);
-    std::string line;
-    std::getline(in, line);  // header
-    while (std::getline(in, line)) {
-      std::istringstream fields(line);
-      std::string slot;
-      std::string local;
-      fields >> slot >> local;
-      const auto colon = local.rfind(':');
-      if (colon == std::string::npos) continue;
-      if (std::stoi(local.substr(colon + 1), nullptr, 16) == port) return true;
-    }
-  }
-  return false;
-}
-
-}  // namespace
-
-bool DomainInUse(int domain_id) {
-  const int base = 7400 + 250 * domain_id;
-  return !ShmPortFilesOfDomain(domain_id).empty() || UdpPortBound(base) || UdpPortBound(base + 1);
-}
-
-int PickFreeDomain() {
-  std::random_device rd;
-  std::uniform_int_distribution<int> pick(20, 230);
-  int domain = pick(rd);
-  for (int attempt = 0; attempt < 200 && DomainInUse(domain); ++attempt) domain = pick(rd);
-  return domain;
-}
-
-bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= deadline) return pred();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
 }
 
 // --- Collector ---
@@ -474,7 +350,8 @@ Collector::Collector(int domain_id, bool poses, const std::string& service_id)
     : impl_(std::make_unique<Impl>()) {
   impl_->service_id = service_id;
   dds::LoadQosProfiles(dds::DefaultQosFile());
-  impl_->participant = std::make_unique<dds::Participant>(domain_id, "imupos-itest-collector");
+  impl_->participant = std::make_unique<dds::Participant>(domain_id, testing::TestDdsProfile(),
+                                                          "imupos-itest-collector");
   dds::Participant& p = *impl_->participant;
   const auto mask = fdds::StatusMask::data_available();
   if (poses) {

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "child_process.hpp"
+#include "dds_test_env.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/core/types.hpp"
 #include "imupos/dds/output_policy.hpp"
@@ -80,45 +82,19 @@ std::string Diff(const msg::Stillness& a, const msg::Stillness& b);
 
 // --- Processes ---
 
-// A child process whose stdout and stderr go to log_path. It gets SIGTERM if the test process
-// dies (PR_SET_PDEATHSIG), and the destructor stops it (SIGTERM, then SIGKILL after 5 s).
-class ChildProcess {
- public:
-  // env: extra NAME=VALUE entries for the child's environment.
-  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path,
-               const std::vector<std::string>& env = {});
-  ~ChildProcess();
-  ChildProcess(const ChildProcess&) = delete;
-  ChildProcess& operator=(const ChildProcess&) = delete;
-
-  pid_t pid() const { return pid_; }
-  bool running();
-  void Signal(int sig);
-  // Waits for the exit; returns the exit code, 128 + signal when killed, -1 on timeout.
-  int Wait(std::chrono::milliseconds timeout);
-  std::string Log() const;  // what it printed so far
-
- private:
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int exit_code_ = -1;
-  std::string log_path_;
-};
+// Child processes and waits (tests/support).
+using testing::ChildProcess;
+using testing::WaitUntil;
 
 // The /dev/shm files a process has mapped (Fast DDS shared-memory segments and ports).
 std::vector<std::string> MappedShmFiles(pid_t pid);
-// /dev/shm/fastrtps_port* files of the ports of one DDS domain (7400 + 250 * domain + ...).
-std::vector<std::string> ShmPortFilesOfDomain(int domain_id);
 bool FileExists(const std::string& path);
-// Whether a participant on this host uses the domain now: a shared-memory port file of it, or its
-// discovery multicast port (7400 + 250 * domain, bound by every participant, UDP-only ones too).
-bool DomainInUse(int domain_id);
-// A domain not in use, drawn at random from [20, 230], so that concurrent runs of these tests
-// (other build trees, CI) and other DDS programs on this host do not meet.
-int PickFreeDomain();
-
-// Polls until pred() or timeout; returns pred().
-bool WaitUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
+// The test's DDS profile and domains (tests/support): every participant a test makes or starts
+// uses TestDdsProfile().
+using testing::DomainInUse;
+using testing::PickFreeDomain;
+using testing::ShmPortFilesOfDomain;
+using testing::TestDdsProfile;
 
 // --- The test's own subscriber ---
 

@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   int code = 0;
   {
     idds::LoadQosProfiles(idds::DefaultQosFile());
-    idds::Participant participant(args.domain, "imupos-itest-pub");
+    idds::Participant participant(args.domain, imupos::testing::TestDdsProfile(),
+                                  "imupos-itest-pub");
     fdds::DataWriter* writer = nullptr;
     if (args.batch == 0) {
       writer =

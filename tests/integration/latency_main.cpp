@@ -90,7 +90,7 @@ class Relay : public fdds::DataReaderListener {
 
 int RunRelay(int domain) {
   Relay relay;
-  idds::Participant participant(domain, "imupos-latency-relay");
+  idds::Participant participant(domain, imupos::testing::TestDdsProfile(), "imupos-latency-relay");
   fdds::DataWriter* writer = participant.MakeWriter(
       participant.MakeTopic(idds::kPoseTopic, new msg::PosePubSubType()), idds::kProfilePoseWriter);
   relay.set_writer(writer);
@@ -110,7 +110,8 @@ int RunProbe(int domain, double rate_hz, std::size_t skip) {
   PoseTimes times(readings.size());
   int code = 0;
   {
-    idds::Participant participant(domain, "imupos-latency-probe");
+    idds::Participant participant(domain, imupos::testing::TestDdsProfile(),
+                                  "imupos-latency-probe");
     fdds::DataWriter* writer = participant.MakeWriter(
         participant.MakeTopic(idds::kImuTopic, new msg::ImuPubSubType()), idds::kProfileImuWriter);
     fdds::DataReader* reader = participant.MakeReader(

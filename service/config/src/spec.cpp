@@ -152,6 +152,23 @@ Entry Text(const char* key, SectionOf section, std::string S::*member, const cha
   return entry;
 }
 
+// A name: lower-case letters, digits and '_', not empty (it becomes part of another name, e.g.
+// a Fast DDS profile name).
+template <class SectionOf, class S>
+Entry Identifier(const char* key, SectionOf section, std::string S::*member, const char* text) {
+  Entry entry = Text(key, section, member, "a name of a-z, 0-9 and _", text);
+  entry.parse = [section, member](const std::string& value, bool /*quoted*/,
+                                  Config& config) -> std::optional<std::string> {
+    const bool ok =
+        !value.empty() &&
+        value.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
+    if (!ok) return "must be a name of a-z, 0-9 and _";
+    section(config).*member = value;
+    return std::nullopt;
+  };
+  return entry;
+}
+
 // One of a fixed set of names, each standing for a value of the member's type.
 template <class SectionOf, class S, class T>
 Entry Choice(const char* key, SectionOf section, T S::*member,
@@ -358,6 +375,11 @@ std::vector<Entry> MakeEntries() {
       Text("service.qos_profile_file", kService, &ServiceConfig::qos_profile_file,
            "a file path, or empty",
            "Fast DDS XML QoS profile file; empty: the shipped config/imupos_qos.xml."),
+      Identifier("service.dds_profile", kService, &ServiceConfig::dds_profile,
+                 "Where the service's DDS traffic may go: the participant profile "
+                 "imupos_participant_<name> of the QoS file. Shipped: network (shared memory and "
+                 "UDP on every interface), network_udp (UDP only, for containers), loopback and "
+                 "loopback_udp (this host only: tests, benchmarks, a one-machine demo)."),
       Integer("service.max_devices", kService, &ServiceConfig::max_devices, Between(1, 100000),
               "devices", "Largest number of devices served at once, each with its own estimator."),
       Real("service.stale_after_s", kService, &ServiceConfig::stale_after_s, Above(0), "s",

@@ -28,17 +28,21 @@ void LoadQosProfiles(const std::string& path) {
   // MakeReader name the profile).
 }
 
-Participant::Participant(int domain_id, const std::string& name) {
+std::string ParticipantProfileName(const std::string& dds_profile) {
+  return kParticipantProfilePrefix + dds_profile;
+}
+
+Participant::Participant(int domain_id, const std::string& dds_profile, const std::string& name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // The participant profile of the loaded file, by name: Fast DDS makes a profile marked
   // is_default_profile the default only when it comes from load_profiles() (the environment's
   // file), not from load_XML_profiles_file(), so get_default_participant_qos() would silently
-  // give the built-in defaults (512 KiB shared memory, no UDP-only variant).
+  // give the built-in defaults (512 KiB shared memory, every interface).
+  const std::string profile = ParticipantProfileName(dds_profile);
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(kProfileParticipant, qos) !=
-      ReturnCode_t::RETCODE_OK) {
-    throw DdsError(std::string("QoS profile ") + kProfileParticipant +
-                   " not found in the loaded XML profiles");
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("DDS profile " + dds_profile + ": no participant profile " + profile +
+                   " in the loaded XML profiles");
   }
   qos.name(name);
   participant_ = factory->create_participant(domain_id, qos, nullptr, fdds::StatusMask::none());

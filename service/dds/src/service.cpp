@@ -8,6 +8,7 @@
 #include <cstring>
 #include <ctime>
 #include <fastdds/dds/core/status/SampleRejectedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -133,6 +134,23 @@ class ImuBatchListener : public fdds::DataReaderListener {
   std::array<QueuedSample, 64> entries_;
 };
 
+// Logs each subscriber a writer gains or loses (on Fast DDS's thread; rare, so logging is fine):
+// an operator sees who reads the poses, and a script can wait until the service's writer has
+// matched its subscriber (a reader matches the writer on its own side first: poses written
+// before the writer's side matched never reach it, the topic being VOLATILE).
+class MatchLogger : public fdds::DataWriterListener {
+ public:
+  explicit MatchLogger(const char* topic) : topic_(topic) {}
+  void on_publication_matched(fdds::DataWriter* /*writer*/,
+                              const fdds::PublicationMatchedStatus& info) override {
+    Log(LogLevel::kInfo, "%s: %s a subscriber (%d matched)", topic_,
+        info.current_count_change > 0 ? "matched" : "lost", info.current_count);
+  }
+
+ private:
+  const char* topic_;
+};
+
 // Everything the worker keeps about one device.
 struct DeviceSlot {
   DeviceSlot(const DeviceKey& device, const core::EstimatorConfig& estimator_config,
@@ -202,7 +220,8 @@ class Service::Impl {
     devices_.reserve(static_cast<std::size_t>(config_.service.max_devices) * 2);
     refused_.reserve(kMaxRefusedTracked * 2);
 
-    participant_ = std::make_unique<Participant>(config_.service.domain_id, "imupos-service");
+    participant_ = std::make_unique<Participant>(config_.service.domain_id,
+                                                 config_.service.dds_profile, "imupos-service");
     fdds::Topic* imu = participant_->MakeTopic(kImuTopic, new msg::ImuPubSubType());
     fdds::Topic* batch = participant_->MakeTopic(kImuBatchTopic, new msg::ImuBatchPubSubType());
     fdds::Topic* pose = participant_->MakeTopic(kPoseTopic, new msg::PosePubSubType());
@@ -211,7 +230,8 @@ class Service::Impl {
         participant_->MakeTopic(kStillnessTopic, new msg::StillnessPubSubType());
     fdds::Topic* status = participant_->MakeTopic(kStatusTopic, new msg::ServiceStatusPubSubType());
 
-    pose_writer_ = participant_->MakeWriter(pose, kProfilePoseWriter);
+    pose_writer_ = participant_->MakeWriter(pose, kProfilePoseWriter, &pose_matches_,
+                                            fdds::StatusMask::publication_matched());
     bias_writer_ = participant_->MakeWriter(bias, kProfileStateWriter);
     stillness_writer_ = participant_->MakeWriter(stillness, kProfileStateWriter);
     status_writer_ = participant_->MakeWriter(status, kProfileStatusWriter);
@@ -521,6 +541,7 @@ class Service::Impl {
   SampleQueue queue_;
   ImuListener imu_listener_;
   ImuBatchListener batch_listener_;
+  MatchLogger pose_matches_{kPoseTopic};
   // After the listeners: destroyed (with every reader) before them.
   std::unique_ptr<Participant> participant_;
   fdds::DataWriter* pose_writer_ = nullptr;

@@ -1,8 +1,14 @@
-// The shipped QoS files: every profile the code names is in them, and the UDP-only variant
-// differs from the main file in its transports only.
+// The shipped QoS file: every profile the code names is in it and loads, and each DDS profile's
+// participant has the transports and discovery its name promises (the loopback ones can reach
+// nothing but 127.0.0.1).
 #include <gtest/gtest.h>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -11,6 +17,12 @@
 namespace imupos::dds {
 namespace {
 
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string ShippedFile() { return std::string(IMUPOS_SOURCE_DIR) + "/config/imupos_qos.xml"; }
+
 std::string Read(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
@@ -18,37 +30,109 @@ std::string Read(const std::string& path) {
   return ss.str();
 }
 
-// From the first writer profile to the end: everything but the header and the transports.
-std::string Profiles(const std::string& xml) {
-  const auto pos = xml.find("<data_writer");
-  return pos == std::string::npos ? std::string() : xml.substr(pos);
+TEST(QosProfiles, EveryNamedProfileIsShipped) {
+  const std::string xml = Read(ShippedFile());
+  ASSERT_FALSE(xml.empty());
+  for (const char* profile :
+       {kProfileImuWriter, kProfileImuReader, kProfileImuBatchWriter, kProfileImuBatchReader,
+        kProfilePoseWriter, kProfilePoseReader, kProfileStateWriter, kProfileStateReader,
+        kProfileStatusWriter, kProfileStatusReader}) {
+    EXPECT_NE(xml.find(std::string("profile_name=\"") + profile + "\""), std::string::npos)
+        << profile;
+  }
+  for (const char* dds_profile :
+       {kDdsProfileNetwork, kDdsProfileNetworkUdp, kDdsProfileLoopback, kDdsProfileLoopbackUdp}) {
+    EXPECT_NE(xml.find("profile_name=\"" + ParticipantProfileName(dds_profile) + "\""),
+              std::string::npos)
+        << dds_profile;
+  }
+  // The network profile is the one a client loading the file through
+  // FASTRTPS_DEFAULT_PROFILES_FILE gets.
+  EXPECT_NE(xml.find("profile_name=\"imupos_participant_network\" is_default_profile=\"true\""),
+            std::string::npos);
 }
 
-TEST(QosProfiles, EveryNamedProfileIsShipped) {
-  for (const char* file : {"/config/imupos_qos.xml", "/config/imupos_qos_udp.xml"}) {
-    const std::string xml = Read(std::string(IMUPOS_SOURCE_DIR) + file);
-    ASSERT_FALSE(xml.empty()) << file;
-    for (const char* profile :
-         {kProfileParticipant, kProfileImuWriter, kProfileImuReader, kProfileImuBatchWriter,
-          kProfileImuBatchReader, kProfilePoseWriter, kProfilePoseReader, kProfileStateWriter,
-          kProfileStateReader, kProfileStatusWriter, kProfileStatusReader}) {
-      EXPECT_NE(xml.find(std::string("profile_name=\"") + profile + "\""), std::string::npos)
-          << profile << " in " << file;
+TEST(QosProfiles, DefaultFileIsTheShippedOne) { EXPECT_EQ(DefaultQosFile(), ShippedFile()); }
+
+// What a DDS profile's participant QoS says about where its traffic may go.
+struct Transports {
+  bool shm = false;
+  bool udp = false;
+  std::vector<std::string> udp_allow_list;  // empty: every interface
+  bool builtin = true;                      // Fast DDS's built-in transports added
+};
+
+Transports TransportsOf(const fdds::DomainParticipantQos& qos) {
+  Transports t;
+  t.builtin = qos.transport().use_builtin_transports;
+  for (const auto& d : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(d)) t.shm = true;
+    if (auto udp = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(d)) {
+      t.udp = true;
+      t.udp_allow_list = udp->interfaceWhiteList;
     }
-    EXPECT_NE(xml.find("is_default_profile=\"true\""), std::string::npos) << file;
+  }
+  return t;
+}
+
+fdds::DomainParticipantQos ParticipantQos(const std::string& dds_profile) {
+  LoadQosProfiles(ShippedFile());
+  fdds::DomainParticipantQos qos;
+  EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+                ParticipantProfileName(dds_profile), qos),
+            ReturnCode_t::RETCODE_OK)
+      << dds_profile;
+  return qos;
+}
+
+TEST(QosProfiles, NetworkProfilesUseEveryInterface) {
+  for (const char* name : {kDdsProfileNetwork, kDdsProfileNetworkUdp}) {
+    SCOPED_TRACE(name);
+    const fdds::DomainParticipantQos qos = ParticipantQos(name);
+    const Transports t = TransportsOf(qos);
+    EXPECT_FALSE(t.builtin);
+    EXPECT_TRUE(t.udp);
+    EXPECT_TRUE(t.udp_allow_list.empty());
+    EXPECT_EQ(t.shm, std::string(name) == kDdsProfileNetwork);
+    // Fast DDS's default discovery: multicast (no locators given).
+    EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficUnicastLocatorList.empty());
   }
 }
 
-TEST(QosProfiles, UdpVariantDiffersInTransportsOnly) {
-  const std::string main = Read(std::string(IMUPOS_SOURCE_DIR) + "/config/imupos_qos.xml");
-  const std::string udp = Read(std::string(IMUPOS_SOURCE_DIR) + "/config/imupos_qos_udp.xml");
-  ASSERT_FALSE(Profiles(main).empty());
-  EXPECT_EQ(Profiles(main), Profiles(udp));
-  EXPECT_EQ(udp.find("<type>SHM</type>"), std::string::npos);
+TEST(QosProfiles, LoopbackProfilesReachOnlyThisHost) {
+  for (const char* name : {kDdsProfileLoopback, kDdsProfileLoopbackUdp}) {
+    SCOPED_TRACE(name);
+    const fdds::DomainParticipantQos qos = ParticipantQos(name);
+    const Transports t = TransportsOf(qos);
+    EXPECT_FALSE(t.builtin) << "the built-in UDPv4 transport would use every interface";
+    EXPECT_TRUE(t.udp);
+    EXPECT_EQ(t.udp_allow_list, std::vector<std::string>{"127.0.0.1"});
+    EXPECT_EQ(t.shm, std::string(name) == kDdsProfileLoopback);
+    const auto& builtin = qos.wire_protocol().builtin;
+    // A unicast metatraffic locator and no multicast one: Fast DDS then adds no multicast
+    // locator, and discovery goes to the initial peers, all on 127.0.0.1.
+    EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
+    ASSERT_FALSE(builtin.metatrafficUnicastLocatorList.empty());
+    for (const auto& l : builtin.metatrafficUnicastLocatorList) {
+      EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l), "127.0.0.1");
+    }
+    ASSERT_FALSE(builtin.initialPeersList.empty());
+    for (const auto& l : builtin.initialPeersList) {
+      EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(l), "127.0.0.1");
+    }
+    EXPECT_TRUE(qos.wire_protocol().default_multicast_locator_list.empty());
+  }
 }
 
-TEST(QosProfiles, DefaultFileIsTheShippedOne) {
-  EXPECT_EQ(DefaultQosFile(), std::string(IMUPOS_SOURCE_DIR) + "/config/imupos_qos.xml");
+TEST(QosProfiles, AnUnknownDdsProfileIsRefusedByName) {
+  LoadQosProfiles(ShippedFile());
+  try {
+    Participant p(0, "no_such_profile", "test");
+    FAIL() << "a participant was made";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("imupos_participant_no_such_profile"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

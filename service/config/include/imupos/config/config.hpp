@@ -16,6 +16,9 @@ struct ServiceConfig {
   std::int32_t domain_id = 0;
   // Fast DDS XML QoS profile; empty: the shipped config/imupos_qos.xml.
   std::string qos_profile_file;
+  // Participant profile imupos_participant_<dds_profile> of that file: network, network_udp,
+  // loopback or loopback_udp (imupos::dds::kDdsProfile*), or one of the file's own.
+  std::string dds_profile = "network";
   std::int32_t max_devices = 64;
   double stale_after_s = 2.0;      // a device silent this long is reported stale
   double release_after_s = 30.0;   // ... and this long is released (estimator freed)

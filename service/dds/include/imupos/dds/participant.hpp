@@ -1,9 +1,9 @@
 // RAII around Fast DDS entities. A Participant owns one DomainParticipant with one Publisher and
 // one Subscriber; topics, writers and readers made through it are deleted with it
 // (delete_contained_entities, then delete_participant). QoS comes from the XML profile file
-// loaded by LoadQosProfiles: the participant, each writer and each reader from the profile named
-// in kProfile*. Set-up failures throw DdsError; nothing here is used per
-// sample except the entities themselves.
+// loaded by LoadQosProfiles: the participant from the DDS profile it is given (its transports and
+// discovery: see kDdsProfile*), each writer and each reader from the profile named in kProfile*.
+// Set-up failures throw DdsError; nothing here is used per sample except the entities themselves.
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -31,8 +31,27 @@ constexpr const char* kBiasTopic = "imupos/bias";
 constexpr const char* kStillnessTopic = "imupos/stillness";
 constexpr const char* kStatusTopic = "imupos/status";
 
-// Profile names in config/imupos_qos.xml.
-constexpr const char* kProfileParticipant = "imupos_participant";
+// DDS profiles: where a participant's traffic may go. The participant profile of DDS profile
+// NAME is kParticipantProfilePrefix + NAME in the loaded XML file; config/imupos_qos.xml ships
+// these four (a file of one's own may add more under the same prefix). docs/topics.md says which
+// to use where: the network ones for real deployments, the loopback ones for tests, benchmarks
+// and a one-machine demo (nothing leaves the host).
+constexpr const char* kParticipantProfilePrefix = "imupos_participant_";
+// Shared memory between processes of one host, UDPv4 on every interface with multicast
+// discovery: Fast DDS's transports, sized for imupos. The default.
+constexpr const char* kDdsProfileNetwork = "network";
+// UDPv4 only (containers that do not share /dev/shm).
+constexpr const char* kDdsProfileNetworkUdp = "network_udp";
+// Shared memory, and UDPv4 on 127.0.0.1 only with unicast discovery: no socket on another
+// interface, no multicast group joined.
+constexpr const char* kDdsProfileLoopback = "loopback";
+// UDPv4 on 127.0.0.1 only, no shared memory.
+constexpr const char* kDdsProfileLoopbackUdp = "loopback_udp";
+
+// kParticipantProfilePrefix + dds_profile.
+std::string ParticipantProfileName(const std::string& dds_profile);
+
+// Writer and reader profile names in config/imupos_qos.xml.
 constexpr const char* kProfileImuWriter = "imupos_imu_writer";
 constexpr const char* kProfileImuReader = "imupos_imu_reader";
 constexpr const char* kProfileImuBatchWriter = "imupos_imu_batch_writer";
@@ -54,8 +73,10 @@ void LoadQosProfiles(const std::string& path);
 
 class Participant {
  public:
-  // Throws DdsError when the participant cannot be created (bad profile, no network, ...).
-  Participant(int domain_id, const std::string& name);
+  // dds_profile: one of kDdsProfile* (or a profile of one's own file); name: the participant's
+  // name in discovery. Throws DdsError when the participant cannot be created (no such profile,
+  // no network, ...).
+  Participant(int domain_id, const std::string& dds_profile, const std::string& name);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
