@@ -9,8 +9,9 @@
 #     --csv FILE  replay a recording through DDS instead (t_s,ax,ay,az,gx,gy,gz; no truth)
 #     --domain ID the DDS domain (default: a free one, picked at random in [1, 232])
 #     --out DIR   where the logs, CSV files and the plot go (default out/demo)
-# Environment: BUILD_DIR (default build). Every process it starts is stopped on exit (also on
-# Ctrl-C), and no Fast DDS shared-memory file of them is left in /dev/shm.
+# Environment: BUILD_DIR (default build); IMUPOS_DDS_PROFILE (default loopback: every DDS socket
+# on 127.0.0.1). Every process it starts is stopped on exit (also on Ctrl-C), and no Fast DDS
+# shared-memory file of them is left in /dev/shm.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${BUILD_DIR:-$root/build}"
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
     --csv) csv="${2:?--csv needs a file}"; shift ;;
     --domain) domain="${2:?--domain needs an id}"; shift ;;
     --out) out="${2:?--out needs a directory}"; shift ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "demo: unknown argument $1 (--help for usage)" >&2; exit 2 ;;
   esac
   shift
@@ -47,23 +48,13 @@ for exe in "$service" "$headset" "$listen" "$evaluate"; do
 done
 command -v fastdds >/dev/null 2>&1 || "$root/scripts/setup.sh"
 
-# A domain nobody on this host uses: no shared-memory port file and no bound UDP port of it
-# (RTPS ports of domain d: 7400 + 250 d + offsets below 250).
-domain_in_use() {
-  local first=$((7400 + 250 * $1)) f port
-  for f in /dev/shm/fastrtps_port*; do
-    [ -e "$f" ] || continue
-    port="${f#/dev/shm/fastrtps_port}"
-    if [ "$port" -ge "$first" ] 2>/dev/null && [ "$port" -lt $((first + 250)) ]; then return 0; fi
-  done
-  awk -v lo="$first" -v hi=$((first + 250)) 'NR > 1 { split($2, a, ":"); p = strtonum("0x" a[2]);
-      if (p >= lo && p < hi) found = 1 } END { exit found ? 0 : 1 }' /proc/net/udp /proc/net/udp6 \
-    2>/dev/null
-}
+# A domain nobody on this host uses, and the DDS profile (loopback unless IMUPOS_DDS_PROFILE says
+# otherwise: this demo runs on one machine and sends nothing off it).
+source "$root/scripts/lib/dds.sh"
 if [ -z "$domain" ]; then
   for _ in $(seq 50); do
     domain=$((RANDOM % 232 + 1))
-    domain_in_use "$domain" || break
+    imupos_domain_in_use "$domain" || break
   done
 fi
 
@@ -82,15 +73,9 @@ note_shm() {
   done
 }
 stale_shm() {
-  local first=$((7400 + 250 * domain)) f port
-  for f in "${shm_files[@]}" /dev/shm/fastrtps_port*; do
-    [ -e "$f" ] || continue
-    case "$f" in
-      /dev/shm/fastrtps_port*)
-        port="${f#/dev/shm/fastrtps_port}"; port="${port%_el}"
-        [ "$port" -ge "$first" ] 2>/dev/null && [ "$port" -lt $((first + 250)) ] || continue ;;
-    esac
-    echo "$f"
+  local f
+  for f in "${shm_files[@]}" $(imupos_domain_shm_port_files "$domain"); do
+    if [ -e "$f" ]; then echo "$f"; fi
   done | sort -u
 }
 cleanup() {
@@ -148,29 +133,46 @@ else
   what="a simulated phone-grade IMU (bmi, seed 1) moving 1 m forward and back (forward_back_1m)"
   source_args=(--scenario forward_back_1m --sensor bmi --seed 1 --truth "$out/truth.csv")
 fi
-echo "demo: $what, through imupos-service on DDS domain $domain, at ${speed}x real time"
+echo "demo: $what, through imupos-service on DDS domain $domain (DDS profile $imupos_dds_profile), at ${speed}x real time"
 echo "demo: logs, CSV and plot in $out"
 
-"$service" --config "$root/config/imupos.yaml" --domain "$domain" >"$out/service.log" 2>&1 &
+"$service" --config "$root/config/imupos.yaml" --domain "$domain" --dds-profile "$imupos_dds_profile" \
+  >"$out/service.log" 2>&1 &
 pids+=($!)
 service_pid=$!
 # The listener shows the live table on this terminal; its messages go to its log. It reads the
 # truth (written by the headset as it sends) only at the end, for the plot.
-listen_args=(--domain "$domain" --device-id headset-0 --csv "$out/pose.csv"
+listen_args=(--domain "$domain" --dds-profile "$imupos_dds_profile" --device-id headset-0 --csv "$out/pose.csv"
              --svg "$out/trajectory.svg" --until-idle 2)
 [ -z "$csv" ] && listen_args+=(--truth "$out/truth.csv")
 "$listen" "${listen_args[@]}" 2>"$out/listen.log" </dev/null &
 pids+=($!)
 listen_pid=$!
-# Start sending only once the listener hears the service, so that it gets every pose.
+# Start sending only once the listener and the service have matched each other on imupos/pose
+# (each side matches on its own; a pose written before the service's side has, is lost to the
+# listener), so that it gets every pose.
 wait_for_line "$out/listen.log" "matched a writer" 30 "$listen_pid" "$service_pid"
-sleep 0.5
-"$headset" --domain "$domain" --device-id headset-0 "${source_args[@]}" --speed "$speed" \
+wait_for_line "$out/service.log" "imupos/pose: matched a subscriber" 30 "$listen_pid" "$service_pid"
+"$headset" --domain "$domain" --dds-profile "$imupos_dds_profile" --device-id headset-0 \
+  "${source_args[@]}" --speed "$speed" \
   >"$out/headset.log" 2>&1 </dev/null &
 pids+=($!)
 headset_pid=$!
 headset_code=0
-while kill -0 "$headset_pid" 2>/dev/null; do note_shm; sleep 1; done
+# Once, while all three run: where their DDS sockets are bound (the tests' loopback guard, when
+# the tests are built). On a loopback profile anything off 127.0.0.1 is a failure.
+guard="$build_dir/tests/support/imupos-loopback-guard"
+guard_code=0
+guard_done=0
+while kill -0 "$headset_pid" 2>/dev/null; do
+  note_shm
+  sleep 1
+  if [ "$guard_done" -eq 0 ] && [ -x "$guard" ] && kill -0 "$headset_pid" 2>/dev/null; then
+    "$guard" check "$service_pid" "$listen_pid" "$headset_pid" >"$out/sockets.txt" 2>&1 \
+      || guard_code=$?
+    guard_done=1
+  fi
+done
 wait "$headset_pid" || headset_code=$?
 listen_code=0
 wait "$listen_pid" || listen_code=$?
@@ -181,6 +183,16 @@ wait "$service_pid" || service_code=$?
 pids=()
 echo
 grep -h '^imupos-headset: sent' "$out/headset.log" || true
+if [ "$guard_done" -eq 1 ]; then
+  sed 's/^/demo: DDS sockets: /' "$out/sockets.txt"
+  case "$imupos_dds_profile" in
+    loopback*)
+      if [ "$guard_code" -ne 0 ]; then
+        echo "demo: a DDS socket off loopback with the DDS profile $imupos_dds_profile" >&2
+        exit 1
+      fi ;;
+  esac
+fi
 if [ "$headset_code" -ne 0 ] || [ "$listen_code" -ne 0 ] || [ "$service_code" -ne 0 ]; then
   echo "demo: failed (exit codes: headset $headset_code, listen $listen_code, service" \
     "$service_code); see $out/*.log" >&2
