@@ -40,15 +40,18 @@ set(IMUPOS_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 include(GNUInstallDirs)
 set(IMUPOS_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_DATADIR}/imupos/config")
 
+# The rooms (docs/architecture.md): service/ (core, config, cli, dds, app), offline/ (csv, sim,
+# eval, replay), clients/, then the tests and the benchmarks.
 add_subdirectory(service)
-if(IMUPOS_BUILD_DDS AND EXISTS ${PROJECT_SOURCE_DIR}/clients/CMakeLists.txt)
+add_subdirectory(offline)
+if(IMUPOS_BUILD_DDS)
   add_subdirectory(clients)
 endif()
 if(IMUPOS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(IMUPOS_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(IMUPOS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 

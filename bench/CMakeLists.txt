@@ -24,7 +24,7 @@ set(imupos_bench_smoke_estimator $<TARGET_FILE:imupos-estimator-bench> --smoke)
 if(TARGET imupos-service)
   find_package(Threads REQUIRED)
   add_executable(imupos-bench-relay relay_main.cpp)
-  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds imupos::io imupos_test_support
+  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds imupos::cli imupos_test_support
                         Threads::Threads imupos::build_flags)
 
   set(imupos_bench_defs

@@ -26,11 +26,12 @@
 #include <thread>
 #include <vector>
 
+#include "imupos/cli/parse.hpp"
+#include "imupos/cli/stop_signal.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/dds/sample_queue.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
-#include "imupos/io/stop_signal.hpp"
 
 #include "dds_test_env.hpp"
 
@@ -109,7 +110,7 @@ void RunHandoffWorker(idds::SampleQueue* queue, fdds::DataWriter* writer) {
   msg::Pose pose;
   pose.frame("nav");
   msg::ImuReading reading;
-  while (!imupos::io::StopRequested()) {
+  while (!imupos::cli::StopRequested()) {
     const std::size_t n =
         queue->PopUntil(&batch, std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
     for (std::size_t i = 0; i < n; ++i) {
@@ -124,14 +125,14 @@ void RunHandoffWorker(idds::SampleQueue* queue, fdds::DataWriter* writer) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int domain = -1;
+  long domain = -1;
   std::string qos = idds::DefaultQosFile();
   std::string dds_profile = imupos::testing::TestDdsProfile();
   bool handoff = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--domain" && i + 1 < argc) {
-      domain = std::atoi(argv[++i]);
+      if (!imupos::cli::ParseDomainId(argv[++i], &domain)) domain = -1;
     } else if (a == "--qos" && i + 1 < argc) {
       qos = argv[++i];
     } else if (a == "--dds-profile" && i + 1 < argc) {
@@ -147,11 +148,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (domain < 0 || domain > 232) {
-    std::fprintf(stderr, "imupos-bench-relay: --domain must be in [0, 232]\n");
+  if (domain < 0) {
+    std::fprintf(stderr, "imupos-bench-relay: --domain must be %s\n",
+                 imupos::cli::DomainIdRule().c_str());
     return 2;
   }
-  imupos::io::InstallStopHandlers();
+  imupos::cli::InstallStopHandlers();
   try {
     idds::LoadQosProfiles(qos);
     // Declared before the participant, so they outlive its readers (deleted with it).
@@ -160,7 +162,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<DirectRelay> direct;
     std::thread worker;
     {
-      idds::Participant participant(domain, dds_profile, "imupos-bench-relay");
+      idds::Participant participant(static_cast<int>(domain), dds_profile, "imupos-bench-relay");
       fdds::DataWriter* writer =
           participant.MakeWriter(participant.MakeTopic(idds::kPoseTopic, new msg::PosePubSubType()),
                                  idds::kProfilePoseWriter);
@@ -174,7 +176,7 @@ int main(int argc, char** argv) {
                              fdds::StatusMask::data_available());
       // Readings that arrive before the worker runs wait in the queue.
       if (handoff) worker = std::thread([&] { RunHandoffWorker(&queue, writer); });
-      while (!imupos::io::StopRequested())
+      while (!imupos::cli::StopRequested())
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       if (worker.joinable()) {
         queue.Wake();

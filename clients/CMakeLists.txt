@@ -2,16 +2,12 @@
 # imupos-listen (the live view, CSV and plot of what the service publishes) and the smallest
 # example client. Added by the top CMakeLists.txt when IMUPOS_BUILD_DDS is ON.
 
-add_library(imupos_clients_cli STATIC common/cli.cpp)
-target_include_directories(imupos_clients_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(imupos_clients_cli PUBLIC imupos::io PRIVATE imupos::build_flags)
-
 add_executable(imupos-headset headset/headset_main.cpp)
-target_link_libraries(imupos-headset PRIVATE imupos_clients_cli imupos::dds imupos::sim imupos::io
+target_link_libraries(imupos-headset PRIVATE imupos::cli imupos::dds imupos::sim imupos::csv
                                              imupos::build_flags)
 
 add_executable(imupos-listen listen/listen_main.cpp)
-target_link_libraries(imupos-listen PRIVATE imupos_clients_cli imupos::dds imupos::eval imupos::io
+target_link_libraries(imupos-listen PRIVATE imupos::cli imupos::dds imupos::eval imupos::csv
                                             imupos::build_flags)
 
 # The example links the generated types and Fast DDS only, as a client project of its own would.

@@ -20,10 +20,10 @@ plots="$root/docs/accuracy"
 scenarios="forward_1m forward_back_1m diagonal_return_1m vertical_circle angular_vertical"
 sensors="stim300 bmi"
 
-sim="$build_dir/service/sim/imupos-sim"
-replay="$build_dir/service/tools/imupos-replay"
-evaluate="$build_dir/service/eval/imupos-eval"
-naive="$build_dir/service/eval/imupos-naive"
+sim="$build_dir/offline/sim/imupos-sim"
+replay="$build_dir/offline/replay/imupos-replay"
+evaluate="$build_dir/offline/eval/imupos-eval"
+naive="$build_dir/offline/eval/imupos-naive"
 if [ ! -f "$build_dir/build.ninja" ] && [ ! -f "$build_dir/Makefile" ]; then
   BUILD_DIR="$build_dir" "$root/scripts/build.sh"
 fi

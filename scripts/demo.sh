@@ -38,7 +38,7 @@ fi
 service="$build_dir/service/app/imupos-service"
 headset="$build_dir/clients/imupos-headset"
 listen="$build_dir/clients/imupos-listen"
-evaluate="$build_dir/service/eval/imupos-eval"
+evaluate="$build_dir/offline/eval/imupos-eval"
 for exe in "$service" "$headset" "$listen" "$evaluate"; do
   if [ ! -x "$exe" ]; then
     echo "demo: building into $build_dir first (scripts/build.sh)"

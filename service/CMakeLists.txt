@@ -1,13 +1,9 @@
-# Each component owns its folder; optional ones are added when present.
+# The service room: the pure estimator core, the configuration, the programs' command-line
+# support, and (with IMUPOS_BUILD_DDS) the DDS layer and imupos-service (docs/architecture.md).
 add_subdirectory(core)
-add_subdirectory(io)
-foreach(dir config sim eval tools dds app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    if(dir STREQUAL "dds" OR dir STREQUAL "app")
-      if(NOT IMUPOS_BUILD_DDS)
-        continue()
-      endif()
-    endif()
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(config)
+add_subdirectory(cli)
+if(IMUPOS_BUILD_DDS)
+  add_subdirectory(dds)
+  add_subdirectory(app)
+endif()

@@ -1,16 +1,25 @@
-# Tiers: unit (no DDS), config, sim/scenario (simulated truth), recordings (../shared/data),
-# integration (real DDS between processes). Each folder registers its own tests and labels.
+# The test tiers, one folder each (modules below them), labelled for ctest -L:
+#   unit         one component at a time, in one process, on inputs with known answers; reads
+#                only files of the repository (label unit; tests/unit/<module>)
+#   scenario     the estimator on simulated moves with exact truth (label scenario)
+#   recordings   the estimator on the real recordings of ../shared/data, skipped when absent
+#                (label recordings)
+#   integration  imupos-service and test programs as separate processes over real DDS
+#                (label integration)
+#   clients      the demo, the listener and the example client through real DDS (label
+#                integration)
+#   docker       the image, the compose file and its topology without a Docker engine (label
+#                docker)
+# tests/support is shared by the DDS tiers and bench/ (DDS profile, domains, child processes,
+# the loopback guard).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# Shared by the DDS tiers and bench/: the test DDS profile and domains, the loopback guard.
 add_subdirectory(support)
-foreach(dir unit config sim scenario recordings eval integration clients docker)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    if(dir STREQUAL "integration" OR dir STREQUAL "clients" OR dir STREQUAL "docker")
-      if(NOT IMUPOS_BUILD_DDS)
-        continue()
-      endif()
-    endif()
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(unit)
+add_subdirectory(scenario)
+add_subdirectory(recordings)
+if(IMUPOS_BUILD_DDS)
+  add_subdirectory(integration)
+  add_subdirectory(clients)
+  add_subdirectory(docker)
+endif()

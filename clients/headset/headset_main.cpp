@@ -17,12 +17,14 @@
 #include <thread>
 #include <vector>
 
-#include "cli.hpp"
+#include "imupos/cli/parse.hpp"
+#include "imupos/cli/stop_signal.hpp"
+#include "imupos/cli/terminal.hpp"
 #include "imupos/core/conventions.hpp"
+#include "imupos/csv/csv.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
-#include "imupos/io/csv.hpp"
 #include "imupos/sim/sim.hpp"
 
 namespace {
@@ -123,13 +125,12 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
       a->sensor = v;
       sim_given = true;
     } else if (k == "--seed") {
-      if (!imupos::clients::ParseUint64(v, &a->seed)) {
+      if (!imupos::cli::ParseUint64(v, &a->seed)) {
         return Usage("--seed " + v + ": must be an unsigned 64-bit integer");
       }
       sim_given = true;
     } else if (k == "--rate") {
-      if (!imupos::clients::ParseDouble(v, &a->rate_hz) || !(a->rate_hz > 0.0) ||
-          a->rate_hz > 1e5) {
+      if (!imupos::cli::ParseDouble(v, &a->rate_hz) || !(a->rate_hz > 0.0) || a->rate_hz > 1e5) {
         return Usage("--rate " + v + ": must be in (0, 100000] Hz");
       }
       sim_given = true;
@@ -138,7 +139,7 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
     } else if (k == "--csv") {
       a->csv = v;
     } else if (k == "--devices") {
-      if (!imupos::clients::ParseInt(v, 1, 1024, &a->devices)) {
+      if (!imupos::cli::ParseInt(v, 1, 1024, &a->devices)) {
         return Usage("--devices " + v + ": must be an integer in [1, 1024]");
       }
       devices_given = true;
@@ -148,23 +149,23 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
       }
       a->device_id = v;
     } else if (k == "--speed") {
-      if (!imupos::clients::ParseDouble(v, &a->speed) || a->speed < 0.0) {
+      if (!imupos::cli::ParseDouble(v, &a->speed) || a->speed < 0.0) {
         return Usage("--speed " + v + ": must be a number >= 0 (0: as fast as possible)");
       }
     } else if (k == "--batch") {
-      if (!imupos::clients::ParseInt(v, 1, kMaxBatch, &a->batch)) {
+      if (!imupos::cli::ParseInt(v, 1, kMaxBatch, &a->batch)) {
         return Usage("--batch " + v + ": must be an integer in [1, 64]");
       }
     } else if (k == "--domain") {
-      if (!imupos::clients::ParseInt(v, 0, imupos::clients::kMaxDomainId, &a->domain)) {
-        return Usage("--domain " + v + ": must be an integer in [0, 232]");
+      if (!imupos::cli::ParseDomainId(v, &a->domain)) {
+        return Usage("--domain " + v + ": must be " + imupos::cli::DomainIdRule());
       }
     } else if (k == "--qos") {
       a->qos = v;
     } else if (k == "--dds-profile") {
       a->dds_profile = v;
     } else if (k == "--wait") {
-      if (!imupos::clients::ParseDouble(v, &a->wait_s) || a->wait_s < 0.0) {
+      if (!imupos::cli::ParseDouble(v, &a->wait_s) || a->wait_s < 0.0) {
         return Usage("--wait " + v + ": must be a number of seconds >= 0");
       }
     } else {
@@ -190,7 +191,7 @@ class Source {
   Source(const Args& args, std::size_t devices) {
     if (!args.csv.empty()) {
       std::string error;
-      if (!imupos::io::ReadImuCsv(args.csv, &recording_, &error)) throw std::runtime_error(error);
+      if (!imupos::csv::ReadImuCsv(args.csv, &recording_, &error)) throw std::runtime_error(error);
       if (recording_.empty()) throw std::runtime_error(args.csv + ": no samples");
       total_per_device_ = recording_.size();
       std::int64_t first = INT64_MIN, last = INT64_MIN;
@@ -244,7 +245,7 @@ class Source {
 class Progress {
  public:
   Progress(std::size_t total, double span_s)
-      : total_(total), span_s_(span_s), tty_(imupos::clients::IsTerminal(stderr)) {}
+      : total_(total), span_s_(span_s), tty_(imupos::cli::IsTerminal(stderr)) {}
 
   void Update(std::size_t done, double sent_s, std::uint64_t samples, double elapsed_s,
               bool final) {
@@ -304,7 +305,7 @@ int Run(const Args& args) {
       std::fprintf(stderr, "imupos-headset: %s: cannot open for writing\n", args.truth.c_str());
       return kExitFailed;
     }
-    truth << imupos::io::kTrajColumns << '\n';
+    truth << imupos::csv::kTrajColumns << '\n';
   }
 
   const std::string qos = args.qos.empty() ? idds::DefaultQosFile() : args.qos;
@@ -328,7 +329,7 @@ int Run(const Args& args) {
     fdds::PublicationMatchedStatus status;
     writer->get_publication_matched_status(status);
     if (status.current_count > 0) break;
-    if (imupos::clients::StopRequested()) return kExitStopped;
+    if (imupos::cli::StopRequested()) return kExitStopped;
     if (Clock::now() >= wait_end) {
       std::fprintf(stderr,
                    "imupos-headset: no reader of %s matched within %.0f s (is imupos-service "
@@ -380,7 +381,7 @@ int Run(const Args& args) {
   sim::TruthState truth_state;
   bool stopped = false;
   for (std::size_t k = 0;; ++k) {
-    if (imupos::clients::StopRequested()) {
+    if (imupos::cli::StopRequested()) {
       stopped = true;
       break;
     }
@@ -391,13 +392,13 @@ int Run(const Args& args) {
     }
     if (!any) break;
     if (truth.is_open() && present[0]) {
-      imupos::io::TrajRow row;
+      imupos::csv::TrajRow row;
       row.t_s = imupos::core::NsToS(step[0].t_ns);
       row.p_nav_m = truth_state.p_nav_m;
       row.v_nav_m_s = truth_state.v_nav_m_s;
       row.q_nav_body = truth_state.q_nav_body;
       row.still = truth_state.still;
-      imupos::io::WriteTrajFields(truth, row);
+      imupos::csv::WriteTrajFields(truth, row);
       truth << '\n';
     }
     // Paced on the device clock of the first device (a recording's bad time stamps are sent as
@@ -471,7 +472,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return kExitOk;
   }
-  imupos::clients::InstallStopHandlers();
+  imupos::cli::InstallStopHandlers();
   try {
     return Run(args);
   } catch (const idds::DdsError& e) {

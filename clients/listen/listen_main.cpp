@@ -22,15 +22,17 @@
 #include <unordered_map>
 #include <vector>
 
-#include "cli.hpp"
+#include "imupos/cli/parse.hpp"
+#include "imupos/cli/stop_signal.hpp"
+#include "imupos/cli/terminal.hpp"
 #include "imupos/core/conventions.hpp"
+#include "imupos/csv/csv.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/eval/metrics.hpp"
 #include "imupos/eval/plots.hpp"
 #include "imupos/eval/svg.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
-#include "imupos/io/csv.hpp"
 
 namespace {
 
@@ -107,7 +109,7 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
     }
     if (i + 1 >= argc) return Usage(k + " needs a value (or is unknown)");
     const std::string v = argv[++i];
-    auto seconds = [&](double* out) { return imupos::clients::ParseDouble(v, out) && *out >= 0.0; };
+    auto seconds = [&](double* out) { return imupos::cli::ParseDouble(v, out) && *out >= 0.0; };
     if (k == "--device-id") {
       if (v.empty() || v.size() > idds::kMaxDeviceIdLength) {
         return Usage("--device-id " + v + ": must have 1 to 15 characters");
@@ -128,8 +130,8 @@ int ParseArgs(int argc, char** argv, Args* a, bool* help) {
         return Usage("--period " + v + ": must be seconds >= 0.05");
       }
     } else if (k == "--domain") {
-      if (!imupos::clients::ParseInt(v, 0, imupos::clients::kMaxDomainId, &a->domain)) {
-        return Usage("--domain " + v + ": must be an integer in [0, 232]");
+      if (!imupos::cli::ParseDomainId(v, &a->domain)) {
+        return Usage("--domain " + v + ": must be " + imupos::cli::DomainIdRule());
       }
     } else if (k == "--qos") {
       a->qos = v;
@@ -217,7 +219,7 @@ class CsvOut {
     path_ = path;
     out_.open(path);
     if (!out_) return false;
-    out_ << imupos::io::kTrajColumns << ",valid,state,drift_age_s,still_stat,still_threshold\n";
+    out_ << imupos::csv::kTrajColumns << ",valid,state,drift_age_s,still_stat,still_threshold\n";
     return true;
   }
   bool is_open() const { return out_.is_open(); }
@@ -227,13 +229,13 @@ class CsvOut {
     while (!store->pending.empty() && (flush_all || store->pending.front().received < before)) {
       const msg::Pose& p = store->pending.front().pose;
       const core_pose pose = idds::ToCore(p);
-      imupos::io::TrajRow row;
+      imupos::csv::TrajRow row;
       row.t_s = imupos::core::NsToS(pose.t_ns);
       row.p_nav_m = pose.p_nav_m;
       row.v_nav_m_s = pose.v_nav_m_s;
       row.q_nav_body = pose.q_nav_body;
       row.still = pose.still;
-      imupos::io::WriteTrajFields(out_, row);
+      imupos::csv::WriteTrajFields(out_, row);
       char extra[128];
       std::snprintf(extra, sizeof extra, ",%d,%d,%.9g", pose.valid ? 1 : 0, StateOf(p),
                     pose.time_since_zupt_s);
@@ -274,7 +276,7 @@ class CsvOut {
 class Table {
  public:
   explicit Table(double period_s)
-      : tty_(imupos::clients::IsTerminal(stdout)), period_s_(tty_ ? kRedraw_s : period_s) {}
+      : tty_(imupos::cli::IsTerminal(stdout)), period_s_(tty_ ? kRedraw_s : period_s) {}
 
   void Maybe(Store* store, double elapsed_s, bool final) {
     if (!final && elapsed_s - last_s_ < period_s_) return;
@@ -356,7 +358,7 @@ bool WriteText(const std::string& path, const std::string& text) {
 
 // One device: the eval library's plot (with the truth); several: one line per device.
 std::string Plot(const std::map<std::string, Device>& devices,
-                 const std::vector<imupos::io::TrajRow>& truth) {
+                 const std::vector<imupos::csv::TrajRow>& truth) {
   if (devices.size() == 1) {
     return eval::TrajectoryPlot("imupos-listen: " + devices.begin()->first,
                                 devices.begin()->second.track, truth);
@@ -488,7 +490,7 @@ int Run(const Args& args) {
     Table table(args.period_s);
     const auto start = Clock::now();
     bool matched = false;
-    while (!imupos::clients::StopRequested()) {
+    while (!imupos::cli::StopRequested()) {
       std::this_thread::sleep_for(kTick);
       if (!matched) {
         // Said once, on stderr: a script can start publishing when it sees this line.
@@ -522,10 +524,10 @@ int Run(const Args& args) {
 
   int code = kExitOk;
   // Read at the end: the publisher of a simulation may write it while the listener runs.
-  std::vector<imupos::io::TrajRow> truth;
+  std::vector<imupos::csv::TrajRow> truth;
   if (!args.truth.empty()) {
     std::string error;
-    if (!imupos::io::ReadTrajCsv(args.truth, &truth, &error)) {
+    if (!imupos::csv::ReadTrajCsv(args.truth, &truth, &error)) {
       std::fprintf(stderr, "imupos-listen: %s\n", error.c_str());
       truth.clear();
       code = kExitFile;
@@ -579,7 +581,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return kExitOk;
   }
-  imupos::clients::InstallStopHandlers();
+  imupos::cli::InstallStopHandlers();
   try {
     return Run(args);
   } catch (const idds::DdsError& e) {

@@ -1,4 +1,4 @@
 # imupos-service: the DDS service executable (a small main over imupos::dds).
 add_executable(imupos-service main.cpp)
-target_link_libraries(imupos-service PRIVATE imupos::dds imupos::config imupos::io imupos::build_flags)
+target_link_libraries(imupos-service PRIVATE imupos::dds imupos::config imupos::cli imupos::build_flags)
 install(TARGETS imupos-service RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -13,11 +13,12 @@
 #include <exception>
 #include <string>
 
+#include "imupos/cli/parse.hpp"
+#include "imupos/cli/stop_signal.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/dds/log.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/dds/service.hpp"
-#include "imupos/io/stop_signal.hpp"
 
 namespace {
 
@@ -68,11 +69,10 @@ bool ParseArgs(int argc, char** argv, Args* args, bool* help) {
     } else if (arg == "--domain") {
       const char* v = value("--domain");
       if (v == nullptr) return false;
-      char* end = nullptr;
-      const long id = std::strtol(v, &end, 10);
-      // 232 is the largest id whose RTPS ports (7400 + 250 * id + offsets) fit in 16 bits.
-      if (*v == '\0' || *end != '\0' || id < 0 || id > 232) {
-        std::fprintf(stderr, "imupos-service: --domain = %s: must be an integer in [0, 232]\n", v);
+      long id = 0;
+      if (!imupos::cli::ParseDomainId(v, &id)) {
+        std::fprintf(stderr, "imupos-service: --domain = %s: must be %s\n", v,
+                     imupos::cli::DomainIdRule().c_str());
         return false;
       }
       args->domain_given = true;
@@ -153,14 +153,14 @@ int main(int argc, char** argv) {
     return kExitConfig;
   }
 
-  imupos::io::InstallStopHandlers();
+  imupos::cli::InstallStopHandlers();
 
   try {
     idds::ServiceOptions options;
     options.service_id = args.service_id;
     idds::Service service(config, options);
     service.Start();
-    while (!imupos::io::StopRequested()) {
+    while (!imupos::cli::StopRequested()) {
       const timespec period{0, 20'000'000};  // 20 ms: how soon a signal is acted on
       nanosleep(&period, nullptr);
     }

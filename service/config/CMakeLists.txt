@@ -7,4 +7,4 @@ add_library(imupos_config
   src/to_yaml.cpp)
 add_library(imupos::config ALIAS imupos_config)
 target_include_directories(imupos_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(imupos_config PUBLIC imupos::core PRIVATE yaml-cpp imupos::build_flags)
+target_link_libraries(imupos_config PUBLIC imupos::core PRIVATE imupos::cli yaml-cpp imupos::build_flags)

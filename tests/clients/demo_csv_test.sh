@@ -8,9 +8,9 @@ out="$WORK_DIR/demo"
 [ -s "$out/pose.csv" ] || fail "$out/pose.csv missing: run clients.DemoFastPrintsSmallError first"
 ref="$WORK_DIR/replay"
 mkdir -p "$ref"
-"$BUILD_DIR/service/sim/imupos-sim" --scenario forward_back_1m --sensor bmi --seed 1 \
+"$BUILD_DIR/offline/sim/imupos-sim" --scenario forward_back_1m --sensor bmi --seed 1 \
   --imu "$ref/imu.csv" --truth "$ref/truth.csv" >/dev/null
-"$BUILD_DIR/service/tools/imupos-replay" --config "$IMUPOS_SOURCE_DIR/config/imupos.yaml" \
+"$BUILD_DIR/offline/replay/imupos-replay" --config "$IMUPOS_SOURCE_DIR/config/imupos.yaml" \
   --input "$ref/imu.csv" --output "$ref/traj.csv" 2>/dev/null
 cmp -s "$ref/truth.csv" "$out/truth.csv" || fail "the headset's truth differs from imupos-sim's"
 head -1 "$ref/traj.csv" | cmp -s - <(head -1 "$out/pose.csv") || fail "headers differ"

@@ -6,7 +6,7 @@
 
 add_library(imupos_itest_common STATIC itest_common.cpp)
 target_include_directories(imupos_itest_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(imupos_itest_common PUBLIC imupos::dds imupos::sim imupos::config imupos::io
+target_link_libraries(imupos_itest_common PUBLIC imupos::dds imupos::sim imupos::config imupos::cli
                       imupos_test_support PRIVATE imupos::build_flags)
 
 add_executable(imupos-itest-pub itest_pub_main.cpp)
@@ -20,7 +20,7 @@ add_library(imupos_alloc_probe SHARED alloc_probe.cpp)
 target_link_libraries(imupos_alloc_probe PRIVATE imupos::build_flags)
 
 add_executable(imupos_integration_tests integration_test.cpp)
-target_link_libraries(imupos_integration_tests PRIVATE imupos_itest_common imupos::io GTest::gtest
+target_link_libraries(imupos_integration_tests PRIVATE imupos_itest_common imupos::csv GTest::gtest
                       GTest::gtest_main imupos::build_flags)
 target_compile_definitions(imupos_integration_tests PRIVATE
   IMUPOS_SERVICE_EXE="$<TARGET_FILE:imupos-service>"
@@ -59,8 +59,3 @@ foreach(name
 endforeach()
 
 imupos_guard_dds_tests()
-
-# The conversion round trip (no DDS traffic) lives with the unit tests.
-if(EXISTS ${PROJECT_SOURCE_DIR}/tests/unit/dds/CMakeLists.txt AND NOT TARGET imupos_dds_unit_tests)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/unit/dds ${CMAKE_CURRENT_BINARY_DIR}/unit_dds)
-endif()

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "imupos/config/config.hpp"
-#include "imupos/io/csv.hpp"
+#include "imupos/csv/csv.hpp"
 #include "itest_common.hpp"
 #include "loopback_guard.hpp"
 
@@ -260,24 +260,24 @@ TEST_F(ServiceTest, SingleDeviceMatchesOfflineReplay) {
   const std::string traj_csv = dir_ + "/TRAJ.csv";
   {
     std::ofstream out(imu_csv);
-    io::WriteImuCsvHeader(out);
-    for (const auto& r : readings) io::WriteImuCsvRow(out, r.sample);
+    csv::WriteImuCsvHeader(out);
+    for (const auto& r : readings) csv::WriteImuCsvRow(out, r.sample);
   }
   std::vector<core::ImuSample> back;
   std::string error;
-  ASSERT_TRUE(io::ReadImuCsv(imu_csv, &back, &error)) << error;
+  ASSERT_TRUE(csv::ReadImuCsv(imu_csv, &back, &error)) << error;
   ASSERT_EQ(back.size(), readings.size());
   ChildProcess replay(
       {IMUPOS_REPLAY_EXE, "--config", config_path_, "--input", imu_csv, "--output", traj_csv},
       dir_ + "/replay.log");
   ASSERT_EQ(replay.Wait(seconds(60)), 0) << replay.Log();
-  std::vector<io::TrajRow> rows;
-  ASSERT_TRUE(io::ReadTrajCsv(traj_csv, &rows, &error)) << error;
+  std::vector<csv::TrajRow> rows;
+  ASSERT_TRUE(csv::ReadTrajCsv(traj_csv, &rows, &error)) << error;
   const auto poses = collector().Poses("solo");
   ASSERT_EQ(rows.size(), poses.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const msg::Pose& p = poses[i];
-    const io::TrajRow& r = rows[i];
+    const csv::TrajRow& r = rows[i];
     ASSERT_EQ(r.t_s, core::NsToS(p.t_ns())) << i;
     ASSERT_EQ(r.p_nav_m.x(), p.p_nav_m().x()) << i;
     ASSERT_EQ(r.p_nav_m.y(), p.p_nav_m().y()) << i;

@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
+#include "imupos/cli/stop_signal.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
-#include "imupos/io/stop_signal.hpp"
 #include "itest_common.hpp"
 
 namespace {
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "imupos-itest-pub: bad arguments\n");
     return 2;
   }
-  imupos::io::InstallStopHandlers();
+  imupos::cli::InstallStopHandlers();
 
   std::vector<std::vector<imupos::itest::Reading>> streams;
   std::size_t longest = 0;
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
         [&] {
           fdds::PublicationMatchedStatus st;
           writer->get_publication_matched_status(st);
-          return st.current_count > 0 || imupos::io::StopRequested();
+          return st.current_count > 0 || imupos::cli::StopRequested();
         },
         std::chrono::seconds(15));
     if (!matched) {
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
 
     const auto start = std::chrono::steady_clock::now();
     double wall_offset_s = 0.0;
-    for (std::size_t k = 0; k < longest && !imupos::io::StopRequested(); ++k) {
+    for (std::size_t k = 0; k < longest && !imupos::cli::StopRequested(); ++k) {
       const double t_s = static_cast<double>(k) / rate_hz;
       const double pace =
           (t_s >= args.burst_from_s && t_s < args.burst_to_s) ? args.burst_pace : args.pace;
@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
         total, streams.size(), static_cast<unsigned long long>(written),
         static_cast<unsigned long long>(failed), elapsed_s,
         acked ? "acknowledged" : "NOT acknowledged");
-    if (imupos::io::StopRequested()) {
+    if (imupos::cli::StopRequested()) {
       code = 3;
     } else if (!acked) {
       code = 1;

@@ -23,10 +23,11 @@
 #include <thread>
 #include <vector>
 
+#include "imupos/cli/parse.hpp"
+#include "imupos/cli/stop_signal.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
-#include "imupos/io/stop_signal.hpp"
 #include "itest_common.hpp"
 
 namespace {
@@ -96,7 +97,7 @@ int RunRelay(int domain) {
   relay.set_writer(writer);
   participant.MakeReader(participant.MakeTopic(idds::kImuTopic, new msg::ImuPubSubType()),
                          idds::kProfileImuReader, &relay, fdds::StatusMask::data_available());
-  while (!imupos::io::StopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (!imupos::cli::StopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return 0;
 }
 
@@ -123,7 +124,7 @@ int RunProbe(int domain, double rate_hz, std::size_t skip) {
           fdds::SubscriptionMatchedStatus sub;
           writer->get_publication_matched_status(pub);
           reader->get_subscription_matched_status(sub);
-          return (pub.current_count > 0 && sub.current_count > 0) || imupos::io::StopRequested();
+          return (pub.current_count > 0 && sub.current_count > 0) || imupos::cli::StopRequested();
         },
         std::chrono::seconds(15));
     if (!matched) {
@@ -133,7 +134,7 @@ int RunProbe(int domain, double rate_hz, std::size_t skip) {
     msg::Imu imu;
     imu.device_id(spec.device_id);
     const auto start = std::chrono::steady_clock::now();
-    for (std::size_t k = 0; k < readings.size() && !imupos::io::StopRequested(); ++k) {
+    for (std::size_t k = 0; k < readings.size() && !imupos::cli::StopRequested(); ++k) {
       std::this_thread::sleep_until(
           start + std::chrono::duration<double>(static_cast<double>(k) / rate_hz));
       idds::ToMsg(readings[k].sample, readings[k].seq, &imu.reading());
@@ -172,13 +173,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string mode = argv[1];
-  int domain = -1;
+  long domain = -1;
   double rate_hz = 1000.0;
   std::size_t skip = 500;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     if (k == "--domain") {
-      domain = std::atoi(argv[i + 1]);
+      if (!imupos::cli::ParseDomainId(argv[i + 1], &domain)) domain = -1;
     } else if (k == "--rate") {
       rate_hz = std::atof(argv[i + 1]);
     } else if (k == "--skip") {
@@ -188,11 +189,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (domain < 0 || domain > 232 || rate_hz <= 0.0 || (mode != "probe" && mode != "relay")) {
+  if (domain < 0 || rate_hz <= 0.0 || (mode != "probe" && mode != "relay")) {
     std::fprintf(stderr, "imupos-latency: bad arguments\n");
     return 2;
   }
-  imupos::io::InstallStopHandlers();
+  imupos::cli::InstallStopHandlers();
   idds::LoadQosProfiles(idds::DefaultQosFile());
-  return mode == "probe" ? RunProbe(domain, rate_hz, skip) : RunRelay(domain);
+  const int d = static_cast<int>(domain);
+  return mode == "probe" ? RunProbe(d, rate_hz, skip) : RunRelay(d);
 }

@@ -1,7 +1,7 @@
 # Recording tier: the estimator and imupos-replay on the real recordings in ../shared/data.
 # Every test here skips, saying so, when the data folder is absent.
 add_executable(imupos_recording_tests recordings_test.cpp)
-target_link_libraries(imupos_recording_tests PRIVATE imupos::core imupos::io imupos::eval
+target_link_libraries(imupos_recording_tests PRIVATE imupos::core imupos::csv imupos::eval
                                                      GTest::gtest_main imupos::build_flags)
 target_compile_definitions(imupos_recording_tests
                            PRIVATE IMUPOS_SHARED_DATA_DIR="${IMUPOS_SHARED_DATA_DIR}")
@@ -12,16 +12,3 @@ add_test(NAME ReplayTool.RunsOnEveryRecordingAndReportsRejects
                  ${IMUPOS_SHARED_DATA_DIR})
 set_tests_properties(ReplayTool.RunsOnEveryRecordingAndReportsRejects
                      PROPERTIES LABELS recordings SKIP_RETURN_CODE 77)
-add_test(NAME ReplayTool.RejectsMalformedInputWithLineNumber
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_bad_input_test.sh
-                 $<TARGET_FILE:imupos-replay>)
-set_tests_properties(ReplayTool.RejectsMalformedInputWithLineNumber PROPERTIES LABELS unit)
-
-# Every shipped motion profile loads with no error.
-file(GLOB IMUPOS_PROFILES ${PROJECT_SOURCE_DIR}/config/profiles/*.yaml)
-foreach(profile ${IMUPOS_PROFILES})
-  get_filename_component(name ${profile} NAME_WE)
-  add_test(NAME Profiles.${name}.LoadsWithoutErrors
-           COMMAND imupos-replay --config ${profile} --print-config)
-  set_tests_properties(Profiles.${name}.LoadsWithoutErrors PROPERTIES LABELS unit)
-endforeach()

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "imupos/core/estimator.hpp"
+#include "imupos/csv/csv.hpp"
 #include "imupos/eval/metrics.hpp"
 #include "imupos/eval/naive.hpp"
-#include "imupos/io/csv.hpp"
 
 namespace imupos {
 namespace {
@@ -39,7 +39,7 @@ struct Replayed {
 Replayed ReplayFile(const std::string& path, const core::EstimatorConfig& cfg = {}) {
   std::vector<core::ImuSample> samples;
   std::string err;
-  EXPECT_TRUE(io::ReadImuCsv(path, &samples, &err)) << err;
+  EXPECT_TRUE(csv::ReadImuCsv(path, &samples, &err)) << err;
   core::DeviceEstimator e(cfg);
   Replayed r;
   for (const auto& s : samples) {
@@ -117,7 +117,7 @@ BroadScore ScoreBroadTrial(const std::string& trial) {
   std::vector<core::ImuSample> samples;
   std::vector<eval::GroundTruthRow> gt;
   std::string err;
-  EXPECT_TRUE(io::ReadImuCsv(DataFile("broad/" + trial + "_imu.csv"), &samples, &err)) << err;
+  EXPECT_TRUE(csv::ReadImuCsv(DataFile("broad/" + trial + "_imu.csv"), &samples, &err)) << err;
   EXPECT_TRUE(eval::ReadBroadGroundTruth(DataFile("broad/" + trial + "_gt.csv"), &gt, &err)) << err;
   core::DeviceEstimator e;
   eval::Estimate est;
@@ -187,7 +187,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   foot.bias.max_spread_ratio = 55;
   std::vector<core::ImuSample> samples;
   std::string err;
-  ASSERT_TRUE(io::ReadImuCsv(path, &samples, &err)) << err;
+  ASSERT_TRUE(csv::ReadImuCsv(path, &samples, &err)) << err;
   core::DeviceEstimator e(foot);
   Eigen::Vector3d first = Eigen::Vector3d::Zero(), last = Eigen::Vector3d::Zero();
   int n_first = 0, n_last = 0;

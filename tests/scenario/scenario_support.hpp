@@ -13,7 +13,7 @@ namespace imupos::scenario_test {
 
 struct Replay {
   eval::Estimate estimate;
-  std::vector<io::TrajRow> truth;
+  std::vector<csv::TrajRow> truth;
 };
 
 inline Replay RunScenario(const std::string& scenario, const std::string& sensor,
@@ -24,7 +24,7 @@ inline Replay RunScenario(const std::string& scenario, const std::string& sensor
   core::DeviceEstimator estimator(config);
   for (std::size_t i = 0; i < run.samples.size(); ++i) {
     const sim::TruthState& t = run.truth[i];
-    io::TrajRow tr;
+    csv::TrajRow tr;
     tr.t_s = core::NsToS(run.samples[i].t_ns);
     tr.p_nav_m = t.p_nav_m;
     tr.v_nav_m_s = t.v_nav_m_s;

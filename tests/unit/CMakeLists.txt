@@ -1,15 +1,32 @@
-# Unit tier: the core's components and the estimator on analytic inputs. No DDS, no files.
+# Unit tier: one component at a time, in one process, on inputs with known answers. No DDS
+# traffic and no network; the only files read are the repository's own (the shipped
+# configuration and QoS file) and files a test writes into its own temporary directory. One
+# folder per module.
+#   core     the estimator's parts and DeviceEstimator on analytic inputs
+#   csv      the CSV readers and writers
+#   config   the key table, loading, writing, the shipped config/imupos.yaml and profiles
+#   sim      the simulator's exact truth and datasheet sensors (and the imupos-sim tool)
+#   eval     the metrics, the naive baseline and the plots
+#   replay   imupos-replay on malformed input
+#   support  the test support's own readers (the loopback guard's /proc parsers)
+#   dds      the one IDL <-> core conversion point and the QoS file (with IMUPOS_BUILD_DDS)
 add_executable(imupos_unit_tests
-  sample_gate_test.cpp
-  stillness_test.cpp
-  bias_test.cpp
-  attitude_test.cpp
-  estimator_test.cpp
-  csv_test.cpp
-  loopback_guard_test.cpp)
-target_link_libraries(imupos_unit_tests PRIVATE imupos::core imupos::io imupos_test_support
+  core/sample_gate_test.cpp
+  core/stillness_test.cpp
+  core/bias_test.cpp
+  core/attitude_test.cpp
+  core/estimator_test.cpp
+  csv/csv_test.cpp
+  support/loopback_guard_test.cpp)
+target_include_directories(imupos_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(imupos_unit_tests PRIVATE imupos::core imupos::csv imupos_test_support
                                                 GTest::gtest_main imupos::build_flags)
 gtest_discover_tests(imupos_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-if(IMUPOS_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
+
+add_subdirectory(config)
+add_subdirectory(sim)
+add_subdirectory(eval)
+add_subdirectory(replay)
+if(IMUPOS_BUILD_DDS)
   add_subdirectory(dds)
 endif()

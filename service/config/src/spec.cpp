@@ -8,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "imupos/cli/parse.hpp"
 #include "values.hpp"
 
 namespace imupos::config::detail {
@@ -370,8 +371,8 @@ std::vector<Entry> MakeEntries() {
            "lag (window_s, or two step_s for the paper detector)."),
 
       // --- service: the DDS service only ---
-      Integer("service.domain_id", kService, &ServiceConfig::domain_id, Between(0, 232), "",
-              "DDS domain the service joins."),
+      Integer("service.domain_id", kService, &ServiceConfig::domain_id,
+              Between(0, cli::kMaxDomainId), "", "DDS domain the service joins."),
       Text("service.qos_profile_file", kService, &ServiceConfig::qos_profile_file,
            "a file path, or empty",
            "Fast DDS XML QoS profile file; empty: the shipped config/imupos_qos.xml."),

@@ -7,7 +7,7 @@ namespace imupos::core {
 
 GateDecision SampleGate::Check(const ImuSample& s) noexcept {
   GateDecision d;
-  // io::SecondsToNs marks an unrepresentable time with the lowest int64.
+  // csv::SecondsToNs marks an unrepresentable time with the lowest int64.
   if (s.t_ns == std::numeric_limits<std::int64_t>::min() || !s.accel_m_s2.allFinite() ||
       !s.gyro_rad_s.allFinite()) {
     d.verdict = SampleVerdict::kNonFinite;

@@ -1,6 +1,5 @@
 # The one IDL <-> core conversion point: round trips through the conversion and through CDR.
-# No DDS traffic (label unit). Added by tests/integration/CMakeLists.txt, or by tests/unit with
-# add_subdirectory(dds) when IMUPOS_BUILD_DDS is on.
+# No DDS traffic (label unit). Built when IMUPOS_BUILD_DDS is on.
 add_executable(imupos_dds_unit_tests convert_test.cpp qos_profiles_test.cpp sample_queue_test.cpp)
 target_link_libraries(imupos_dds_unit_tests PRIVATE imupos::dds GTest::gtest GTest::gtest_main
                       imupos::build_flags)

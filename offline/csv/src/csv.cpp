@@ -1,0 +1,199 @@
+#include "imupos/csv/csv.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+namespace imupos::csv {
+namespace {
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+bool ParseDouble(const std::string& cell, double* value) {
+  if (cell.empty()) return false;
+  const char* begin = cell.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || *end != '\0') return false;
+  *value = v;  // strtod accepts nan/inf spellings; out-of-range values become +-inf
+  return true;
+}
+
+std::string Where(const std::string& path, std::size_t line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
+
+// Shortest text that reads back to the same double.
+void PutDouble(std::ostream& os, double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  os.write(buf, res.ptr - buf);
+}
+
+}  // namespace
+
+const char* const kTrajColumns = "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still";
+
+std::optional<std::size_t> NumericCsv::Column(const std::string& name) const {
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == name) return i;
+  }
+  return std::nullopt;
+}
+
+bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& required_columns,
+                    NumericCsv* out, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open for reading";
+    return false;
+  }
+  *out = NumericCsv{};
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!Trim(line).empty()) break;
+  }
+  if (Trim(line).empty()) {
+    *error = path + ": empty file (a header line is required)";
+    return false;
+  }
+  out->header = Split(line);
+  std::string missing;
+  for (const auto& col : required_columns) {
+    if (!out->Column(col)) missing += (missing.empty() ? "" : ", ") + col;
+  }
+  if (!missing.empty()) {
+    *error = Where(path, line_no) + "header lacks column(s) " + missing;
+    return false;
+  }
+  const std::size_t width = out->header.size();
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const auto cells = Split(line);
+    if (cells.size() < width) {
+      *error = Where(path, line_no) + "expected " + std::to_string(width) + " cells, found " +
+               std::to_string(cells.size());
+      return false;
+    }
+    std::vector<double> row(width);
+    for (std::size_t i = 0; i < width; ++i) {
+      if (!ParseDouble(cells[i], &row[i])) {
+        *error = Where(path, line_no) + "column " + out->header[i] + ": '" + cells[i] +
+                 "' is not a number";
+        return false;
+      }
+    }
+    out->rows.push_back(std::move(row));
+    out->line_numbers.push_back(line_no);
+  }
+  if (in.bad()) {
+    *error = path + ": read error";
+    return false;
+  }
+  return true;
+}
+
+std::int64_t SecondsToNs(double t_s) {
+  if (!std::isfinite(t_s) || std::fabs(t_s) > 9.2e9) return INT64_MIN;  // marks a bad time
+  return static_cast<std::int64_t>(std::llround(t_s * 1e9));
+}
+
+bool ReadImuCsv(const std::string& path, std::vector<core::ImuSample>* samples,
+                std::string* error) {
+  static const std::vector<std::string> kCols = {"t_s", "ax", "ay", "az", "gx", "gy", "gz"};
+  NumericCsv csv;
+  if (!ReadNumericCsv(path, kCols, &csv, error)) return false;
+  std::size_t idx[7];
+  for (std::size_t i = 0; i < 7; ++i) idx[i] = *csv.Column(kCols[i]);
+  samples->clear();
+  samples->reserve(csv.rows.size());
+  for (const auto& r : csv.rows) {
+    core::ImuSample s;
+    s.t_ns = SecondsToNs(r[idx[0]]);
+    s.accel_m_s2 = {r[idx[1]], r[idx[2]], r[idx[3]]};
+    s.gyro_rad_s = {r[idx[4]], r[idx[5]], r[idx[6]]};
+    samples->push_back(s);
+  }
+  return true;
+}
+
+void WriteImuCsvHeader(std::ostream& os) { os << "t_s,ax,ay,az,gx,gy,gz\n"; }
+
+void WriteImuCsvRow(std::ostream& os, const core::ImuSample& s) {
+  char t[40];
+  // Integer nanoseconds written exactly as seconds with 9 decimals.
+  const std::int64_t sec = s.t_ns / 1000000000;
+  std::int64_t ns = s.t_ns % 1000000000;
+  if (ns < 0) ns = -ns;
+  std::snprintf(t, sizeof t, "%s%lld.%09lld", (s.t_ns < 0 && sec == 0) ? "-" : "",
+                static_cast<long long>(sec), static_cast<long long>(ns));
+  os << t;
+  for (int i = 0; i < 3; ++i) {
+    os << ',';
+    PutDouble(os, s.accel_m_s2[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    os << ',';
+    PutDouble(os, s.gyro_rad_s[i]);
+  }
+  os << '\n';
+}
+
+bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::string* error) {
+  static const std::vector<std::string> kCols = {
+      "t_s", "px_m", "py_m", "pz_m", "vx_m_s", "vy_m_s", "vz_m_s", "qw", "qx", "qy", "qz", "still"};
+  NumericCsv csv;
+  if (!ReadNumericCsv(path, kCols, &csv, error)) return false;
+  std::size_t idx[12];
+  for (std::size_t i = 0; i < 12; ++i) idx[i] = *csv.Column(kCols[i]);
+  rows->clear();
+  rows->reserve(csv.rows.size());
+  for (const auto& r : csv.rows) {
+    TrajRow t;
+    t.t_s = r[idx[0]];
+    t.p_nav_m = {r[idx[1]], r[idx[2]], r[idx[3]]};
+    t.v_nav_m_s = {r[idx[4]], r[idx[5]], r[idx[6]]};
+    t.q_nav_body = Eigen::Quaterniond(r[idx[7]], r[idx[8]], r[idx[9]], r[idx[10]]);
+    t.still = r[idx[11]] != 0.0;
+    rows->push_back(t);
+  }
+  return true;
+}
+
+void WriteTrajFields(std::ostream& os, const TrajRow& row) {
+  PutDouble(os, row.t_s);
+  const double v[10] = {row.p_nav_m.x(),    row.p_nav_m.y(),    row.p_nav_m.z(),
+                        row.v_nav_m_s.x(),  row.v_nav_m_s.y(),  row.v_nav_m_s.z(),
+                        row.q_nav_body.w(), row.q_nav_body.x(), row.q_nav_body.y(),
+                        row.q_nav_body.z()};
+  for (double x : v) {
+    os << ',';
+    PutDouble(os, x);
+  }
+  os << ',' << (row.still ? 1 : 0);
+}
+
+}  // namespace imupos::csv
