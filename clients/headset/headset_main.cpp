@@ -298,14 +298,10 @@ int Run(const Args& args) {
     std::fprintf(stderr, "imupos-headset: %s\n", e.what());
     return kExitFailed;
   }
-  std::ofstream truth;
-  if (!args.truth.empty()) {
-    truth.open(args.truth);
-    if (!truth) {
-      std::fprintf(stderr, "imupos-headset: %s: cannot open for writing\n", args.truth.c_str());
-      return kExitFailed;
-    }
-    truth << imupos::csv::kTrajColumns << '\n';
+  imupos::csv::TrajWriter truth(imupos::csv::TrajColumns::kPose);
+  if (!args.truth.empty() && !truth.Open(args.truth)) {
+    std::fprintf(stderr, "imupos-headset: %s: cannot open for writing\n", args.truth.c_str());
+    return kExitFailed;
   }
 
   const std::string qos = args.qos.empty() ? idds::DefaultQosFile() : args.qos;
@@ -391,16 +387,7 @@ int Run(const Args& args) {
       any = any || present[d];
     }
     if (!any) break;
-    if (truth.is_open() && present[0]) {
-      imupos::csv::TrajRow row;
-      row.t_s = imupos::core::NsToS(step[0].t_ns);
-      row.p_nav_m = truth_state.p_nav_m;
-      row.v_nav_m_s = truth_state.v_nav_m_s;
-      row.q_nav_body = truth_state.q_nav_body;
-      row.still = truth_state.still;
-      imupos::csv::WriteTrajFields(truth, row);
-      truth << '\n';
-    }
+    if (truth.is_open() && present[0]) truth.Write(sim::TruthRow(step[0].t_ns, truth_state));
     // Paced on the device clock of the first device (a recording's bad time stamps are sent as
     // they are but do not move the pace).
     const std::int64_t t_ns = step[0].t_ns;
@@ -439,12 +426,9 @@ int Run(const Args& args) {
   }
   const double elapsed_s = elapsed();
   progress.Update(done, sent_s, samples, elapsed_s, true);
-  if (truth.is_open()) {
-    truth.close();
-    if (!truth) {
-      std::fprintf(stderr, "imupos-headset: %s: write failed\n", args.truth.c_str());
-      return kExitFailed;
-    }
+  if (!truth.Close()) {
+    std::fprintf(stderr, "imupos-headset: %s: write failed\n", args.truth.c_str());
+    return kExitFailed;
   }
   const bool acked = writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) ==
                      ReturnCode_t::RETCODE_OK;

@@ -162,12 +162,18 @@ class TakeAll : public fdds::DataReaderListener {
   T sample_;
 };
 
-// The state MotionState as imupos-replay writes it, from the pose alone: a valid pose is still
-// exactly when the estimator's state is still (core estimator, Publish()).
-int StateOf(const msg::Pose& pose) {
-  if (!pose.valid()) return static_cast<int>(imupos::core::MotionState::kUnaligned);
-  return static_cast<int>(pose.still() ? imupos::core::MotionState::kStill
-                                       : imupos::core::MotionState::kMoving);
+// The TRAJ.csv row of a pose. The state as imupos-replay writes it, from the pose alone: a valid
+// pose is still exactly when the estimator's state is still (core estimator, Publish()). The
+// detector's statistic and threshold from the stillness message of the same reading, when given.
+imupos::csv::TrajRow RowOf(const msg::Pose& message, const imupos::core::StillnessInfo* detector) {
+  const imupos::core::PoseEstimate pose = idds::ToCore(message);
+  imupos::core::StillnessInfo stillness;
+  stillness.state = !pose.valid  ? imupos::core::MotionState::kUnaligned
+                    : pose.still ? imupos::core::MotionState::kStill
+                                 : imupos::core::MotionState::kMoving;
+  stillness.statistic = detector != nullptr ? detector->statistic : imupos::csv::kNoValue;
+  stillness.threshold = detector != nullptr ? detector->threshold : imupos::csv::kNoValue;
+  return imupos::csv::ToTrajRow(pose, stillness);
 }
 
 const char* StateName(msg::MotionState state) {
@@ -209,46 +215,26 @@ struct Store {
   // The CSV device and its rows not yet written; statistic and threshold by source_seq.
   std::string csv_device;
   std::deque<PendingRow> pending;
-  std::unordered_map<std::uint64_t, std::pair<double, double>> stillness_of_seq;
+  std::unordered_map<std::uint64_t, imupos::core::StillnessInfo> stillness_of_seq;
 };
 
 // Writes the CSV rows, in arrival order (the sample order of one writer).
 class CsvOut {
  public:
-  bool Open(const std::string& path) {
-    path_ = path;
-    out_.open(path);
-    if (!out_) return false;
-    out_ << imupos::csv::kTrajColumns << ",valid,state,drift_age_s,still_stat,still_threshold\n";
-    return true;
-  }
+  bool Open(const std::string& path) { return out_.Open(path); }
   bool is_open() const { return out_.is_open(); }
 
   // Writes the rows received before `before` (all when flush_all), under the store's lock.
   void Flush(Store* store, Clock::time_point before, bool flush_all) {
     while (!store->pending.empty() && (flush_all || store->pending.front().received < before)) {
       const msg::Pose& p = store->pending.front().pose;
-      const core_pose pose = idds::ToCore(p);
-      imupos::csv::TrajRow row;
-      row.t_s = imupos::core::NsToS(pose.t_ns);
-      row.p_nav_m = pose.p_nav_m;
-      row.v_nav_m_s = pose.v_nav_m_s;
-      row.q_nav_body = pose.q_nav_body;
-      row.still = pose.still;
-      imupos::csv::WriteTrajFields(out_, row);
-      char extra[128];
-      std::snprintf(extra, sizeof extra, ",%d,%d,%.9g", pose.valid ? 1 : 0, StateOf(p),
-                    pose.time_since_zupt_s);
-      out_ << extra;
       const auto it = store->stillness_of_seq.find(p.source_seq());
       if (it != store->stillness_of_seq.end()) {
-        std::snprintf(extra, sizeof extra, ",%.6g,%.6g\n", it->second.first, it->second.second);
+        out_.Write(RowOf(p, &it->second));
         store->stillness_of_seq.erase(it);
       } else {
-        std::snprintf(extra, sizeof extra, ",nan,nan\n");
+        out_.Write(RowOf(p, nullptr));
       }
-      out_ << extra;
-      ++rows_;
       store->pending.pop_front();
     }
     // Statistics whose pose was written already or never comes: a stillness message is sent
@@ -258,18 +244,11 @@ class CsvOut {
     }
   }
 
-  bool Close() {
-    if (!out_.is_open()) return true;
-    out_.close();
-    return static_cast<bool>(out_);
-  }
-  std::uint64_t rows() const { return rows_; }
+  bool Close() { return out_.Close(); }
+  std::uint64_t rows() const { return out_.rows(); }
 
  private:
-  using core_pose = imupos::core::PoseEstimate;
-  std::string path_;
-  std::ofstream out_;
-  std::uint64_t rows_ = 0;
+  imupos::csv::TrajWriter out_{imupos::csv::TrajColumns::kAll};
 };
 
 // The live view on stdout: redrawn in place (ANSI) on a terminal, plain lines otherwise.
@@ -397,8 +376,8 @@ std::string Plot(const std::map<std::string, Device>& devices,
       s.label = i < 8 ? id : "";
       s.color = kColors[i++ % 8];
       for (const auto& r : d.track) {
-        s.x.push_back(r.valid ? r.traj.p_nav_m[0] : eval::kNaN);
-        s.y.push_back(r.valid ? r.traj.p_nav_m[b] : eval::kNaN);
+        s.x.push_back(r.valid ? r.p_nav_m[0] : eval::kNaN);
+        s.y.push_back(r.valid ? r.p_nav_m[b] : eval::kNaN);
       }
       p.series.push_back(s);
     }
@@ -433,18 +412,7 @@ int Run(const Args& args) {
     d.last_pose_at = now;
     store.any_pose = true;
     store.last_pose_at = now;
-    if (keep_track) {
-      eval::EstimateRow r;
-      const imupos::core::PoseEstimate e = idds::ToCore(p);
-      r.traj.t_s = imupos::core::NsToS(e.t_ns);
-      r.traj.p_nav_m = e.p_nav_m;
-      r.traj.v_nav_m_s = e.v_nav_m_s;
-      r.traj.q_nav_body = e.q_nav_body;
-      r.traj.still = e.still;
-      r.valid = e.valid;
-      r.state = StateOf(p);
-      d.track.push_back(r);
-    }
+    if (keep_track) d.track.push_back(RowOf(p, nullptr));
     if (csv.is_open()) {
       if (store.csv_device.empty()) store.csv_device = id;
       if (id == store.csv_device) store.pending.push_back({p, now});
@@ -466,7 +434,7 @@ int Run(const Args& args) {
     d.have_stillness = true;
     d.stillness = s;
     if (csv.is_open() && id == store.csv_device) {
-      store.stillness_of_seq[s.source_seq()] = {s.statistic(), s.threshold()};
+      store.stillness_of_seq[s.source_seq()] = idds::ToCore(s);
     }
   });
 

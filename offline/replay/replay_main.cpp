@@ -96,12 +96,11 @@ int main(int argc, char** argv) {
     std::cerr << "imupos-replay: " << err << "\n";
     return 1;
   }
-  std::ofstream out(args.output);
-  if (!out) {
+  csv::TrajWriter out(csv::TrajColumns::kAll);
+  if (!out.Open(args.output)) {
     std::cerr << "imupos-replay: " << args.output << ": cannot open for writing\n";
     return 1;
   }
-  out << csv::kTrajColumns << ",valid,state,drift_age_s,still_stat,still_threshold\n";
 
   core::DeviceEstimator estimator(cfg.estimator);
   // Estimate first (timed on its own), then write: the speed figure is the estimator's.
@@ -124,26 +123,14 @@ int main(int argc, char** argv) {
   std::vector<Period> rests;
   bool in_rest = false;
   for (const Out& r : results) {
-    const core::PoseEstimate& pose = r.pose;
-    const core::StillnessInfo& st = r.still;
-    csv::TrajRow row;
-    row.t_s = core::NsToS(pose.t_ns);
-    row.p_nav_m = pose.p_nav_m;
-    row.v_nav_m_s = pose.v_nav_m_s;
-    row.q_nav_body = pose.q_nav_body;
-    row.still = pose.still;
-    csv::WriteTrajFields(out, row);
-    char extra[128];
-    std::snprintf(extra, sizeof extra, ",%d,%d,%.9g,%.6g,%.6g\n", pose.valid ? 1 : 0,
-                  static_cast<int>(st.state), pose.time_since_zupt_s, st.statistic, st.threshold);
-    out << extra;
-    const bool rest_now = st.state == core::MotionState::kStill;
+    const csv::TrajRow row = csv::ToTrajRow(r.pose, r.still);
+    out.Write(row);
+    const bool rest_now = r.still.state == core::MotionState::kStill;
     if (rest_now && !in_rest) rests.push_back({row.t_s, row.t_s});
     if (rest_now) rests.back().end_s = row.t_s;
     in_rest = rest_now;
   }
-  out.flush();
-  if (!out) {
+  if (!out.Close()) {
     std::cerr << "imupos-replay: " << args.output << ": write failed\n";
     return 1;
   }

@@ -123,13 +123,7 @@ BroadScore ScoreBroadTrial(const std::string& trial) {
   eval::Estimate est;
   for (const auto& s : samples) {
     if (!e.Step(s).accepted()) continue;
-    eval::EstimateRow row;
-    row.traj.t_s = core::NsToS(e.pose().t_ns);
-    row.traj.p_nav_m = e.pose().p_nav_m;
-    row.traj.v_nav_m_s = e.pose().v_nav_m_s;
-    row.traj.q_nav_body = e.pose().q_nav_body;
-    row.traj.still = e.pose().still;
-    row.valid = e.pose().valid;
+    const csv::TrajRow row = csv::ToTrajRow(e.pose(), e.stillness());
     est.push_back(row);
   }
   eval::NaiveOptions naive;
@@ -137,8 +131,7 @@ BroadScore ScoreBroadTrial(const std::string& trial) {
     if (gt[k].moving && !gt[k - 1].moving) naive.restart_times_s.push_back(gt[k].t_s);
   }
   score.imupos = eval::EvaluateBroad(est, gt);
-  score.naive =
-      eval::EvaluateBroad(eval::EstimateFromRows(eval::NaiveStrapdown(samples, naive)), gt);
+  score.naive = eval::EvaluateBroad(eval::NaiveStrapdown(samples, naive), gt);
   return score;
 }
 

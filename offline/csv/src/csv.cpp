@@ -9,6 +9,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "imupos/core/conventions.hpp"
+
 namespace imupos::csv {
 namespace {
 
@@ -43,6 +45,11 @@ std::string Where(const std::string& path, std::size_t line) {
   return path + ":" + std::to_string(line) + ": ";
 }
 
+// The pose columns of TRAJ.csv, every file's first twelve.
+const std::vector<std::string> kPoseColumnNames = {
+    "t_s", "px_m", "py_m", "pz_m", "vx_m_s", "vy_m_s", "vz_m_s", "qw", "qx", "qy", "qz", "still"};
+constexpr const char* kPoseColumns = "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still";
+
 // Shortest text that reads back to the same double.
 void PutDouble(std::ostream& os, double v) {
   char buf[32];
@@ -51,8 +58,6 @@ void PutDouble(std::ostream& os, double v) {
 }
 
 }  // namespace
-
-const char* const kTrajColumns = "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still";
 
 std::optional<std::size_t> NumericCsv::Column(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -162,28 +167,29 @@ void WriteImuCsvRow(std::ostream& os, const core::ImuSample& s) {
   os << '\n';
 }
 
-bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::string* error) {
-  static const std::vector<std::string> kCols = {
-      "t_s", "px_m", "py_m", "pz_m", "vx_m_s", "vy_m_s", "vz_m_s", "qw", "qx", "qy", "qz", "still"};
-  NumericCsv csv;
-  if (!ReadNumericCsv(path, kCols, &csv, error)) return false;
-  std::size_t idx[12];
-  for (std::size_t i = 0; i < 12; ++i) idx[i] = *csv.Column(kCols[i]);
-  rows->clear();
-  rows->reserve(csv.rows.size());
-  for (const auto& r : csv.rows) {
-    TrajRow t;
-    t.t_s = r[idx[0]];
-    t.p_nav_m = {r[idx[1]], r[idx[2]], r[idx[3]]};
-    t.v_nav_m_s = {r[idx[4]], r[idx[5]], r[idx[6]]};
-    t.q_nav_body = Eigen::Quaterniond(r[idx[7]], r[idx[8]], r[idx[9]], r[idx[10]]);
-    t.still = r[idx[11]] != 0.0;
-    rows->push_back(t);
-  }
-  return true;
+TrajRow ToTrajRow(const core::PoseEstimate& pose, const core::StillnessInfo& stillness) {
+  TrajRow row;
+  row.t_s = core::NsToS(pose.t_ns);
+  row.p_nav_m = pose.p_nav_m;
+  row.v_nav_m_s = pose.v_nav_m_s;
+  row.q_nav_body = pose.q_nav_body;
+  row.still = pose.still;
+  row.valid = pose.valid;
+  row.state = static_cast<int>(stillness.state);
+  row.drift_age_s = pose.time_since_zupt_s;
+  row.still_stat = stillness.statistic;
+  row.still_threshold = stillness.threshold;
+  return row;
 }
 
-void WriteTrajFields(std::ostream& os, const TrajRow& row) {
+std::string TrajHeader(TrajColumns columns) {
+  std::string header = kPoseColumns;
+  if (columns != TrajColumns::kPose) header += ",valid";
+  if (columns == TrajColumns::kAll) header += ",state,drift_age_s,still_stat,still_threshold";
+  return header;
+}
+
+void WriteTrajRow(std::ostream& os, TrajColumns columns, const TrajRow& row) {
   PutDouble(os, row.t_s);
   const double v[10] = {row.p_nav_m.x(),    row.p_nav_m.y(),    row.p_nav_m.z(),
                         row.v_nav_m_s.x(),  row.v_nav_m_s.y(),  row.v_nav_m_s.z(),
@@ -194,6 +200,63 @@ void WriteTrajFields(std::ostream& os, const TrajRow& row) {
     PutDouble(os, x);
   }
   os << ',' << (row.still ? 1 : 0);
+  if (columns != TrajColumns::kPose) os << ',' << (row.valid ? 1 : 0);
+  if (columns == TrajColumns::kAll) {
+    char extra[128];
+    std::snprintf(extra, sizeof extra, ",%d,%.9g,%.6g,%.6g", row.state, row.drift_age_s,
+                  row.still_stat, row.still_threshold);
+    os << extra;
+  }
+  os << '\n';
+}
+
+bool TrajWriter::Open(const std::string& path) {
+  out_.open(path);
+  if (!out_) return false;
+  out_ << TrajHeader(columns_) << '\n';
+  return true;
+}
+
+void TrajWriter::Write(const TrajRow& row) {
+  WriteTrajRow(out_, columns_, row);
+  ++rows_;
+}
+
+bool TrajWriter::Close() {
+  if (!out_.is_open()) return true;
+  out_.close();
+  return static_cast<bool>(out_);
+}
+
+bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::string* error,
+                 std::vector<std::size_t>* line_numbers) {
+  NumericCsv csv;
+  if (!ReadNumericCsv(path, kPoseColumnNames, &csv, error)) return false;
+  std::size_t idx[12];
+  for (std::size_t i = 0; i < 12; ++i) idx[i] = *csv.Column(kPoseColumnNames[i]);
+  const auto valid = csv.Column("valid");
+  const auto state = csv.Column("state");
+  const auto drift = csv.Column("drift_age_s");
+  const auto stat = csv.Column("still_stat");
+  const auto thr = csv.Column("still_threshold");
+  rows->clear();
+  rows->reserve(csv.rows.size());
+  for (const auto& r : csv.rows) {
+    TrajRow t;
+    t.t_s = r[idx[0]];
+    t.p_nav_m = {r[idx[1]], r[idx[2]], r[idx[3]]};
+    t.v_nav_m_s = {r[idx[4]], r[idx[5]], r[idx[6]]};
+    t.q_nav_body = Eigen::Quaterniond(r[idx[7]], r[idx[8]], r[idx[9]], r[idx[10]]);
+    t.still = r[idx[11]] != 0.0;
+    if (valid) t.valid = r[*valid] != 0.0;
+    if (state) t.state = static_cast<int>(r[*state]);
+    if (drift) t.drift_age_s = r[*drift];
+    if (stat) t.still_stat = r[*stat];
+    if (thr) t.still_threshold = r[*thr];
+    rows->push_back(t);
+  }
+  if (line_numbers != nullptr) *line_numbers = csv.line_numbers;
+  return true;
 }
 
 }  // namespace imupos::csv

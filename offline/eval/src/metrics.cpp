@@ -14,7 +14,7 @@ constexpr double kSameTime_s = 1e-6;
 // Index of the first row with t_s >= t (rows.size() when none).
 std::size_t LowerBound(const Estimate& est, double t) {
   const auto it = std::lower_bound(est.begin(), est.end(), t,
-                                   [](const EstimateRow& r, double x) { return r.traj.t_s < x; });
+                                   [](const EstimateRow& r, double x) { return r.t_s < x; });
   return static_cast<std::size_t>(it - est.begin());
 }
 
@@ -67,43 +67,15 @@ void FillStats(const std::vector<double>& e, HorizonStats* s) {
 }  // namespace
 
 bool ReadEstimate(const std::string& path, Estimate* out, std::string* error) {
-  std::vector<csv::TrajRow> rows;
-  if (!csv::ReadTrajCsv(path, &rows, error)) return false;
-  // The replay tool's extra columns, read by name when present.
-  csv::NumericCsv csv;
-  if (!csv::ReadNumericCsv(path, {}, &csv, error)) return false;
-  const auto valid = csv.Column("valid");
-  const auto state = csv.Column("state");
-  const auto stat = csv.Column("still_stat");
-  const auto thr = csv.Column("still_threshold");
-  out->clear();
-  out->reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    EstimateRow r;
-    r.traj = rows[i];
-    const auto& cells = csv.rows[i];
-    if (valid) r.valid = cells[*valid] != 0.0;
-    if (state) r.state = static_cast<int>(cells[*state]);
-    if (stat) r.still_stat = cells[*stat];
-    if (thr) r.still_threshold = cells[*thr];
-    if (i > 0 && !(r.traj.t_s >= out->back().traj.t_s)) {
-      *error = path + ":" + std::to_string(csv.line_numbers[i]) + ": time goes backwards";
+  std::vector<std::size_t> lines;
+  if (!csv::ReadTrajCsv(path, out, error, &lines)) return false;
+  for (std::size_t i = 1; i < out->size(); ++i) {
+    if (!((*out)[i].t_s >= (*out)[i - 1].t_s)) {
+      *error = path + ":" + std::to_string(lines[i]) + ": time goes backwards";
       return false;
     }
-    out->push_back(r);
   }
   return true;
-}
-
-Estimate EstimateFromRows(const std::vector<csv::TrajRow>& rows) {
-  Estimate est;
-  est.reserve(rows.size());
-  for (const auto& r : rows) {
-    EstimateRow e;
-    e.traj = r;
-    est.push_back(e);
-  }
-  return est;
 }
 
 bool GroundTruthRow::finite() const { return p_m.allFinite() && q_enu_body.coeffs().allFinite(); }
@@ -140,19 +112,19 @@ bool SampleEstimate(const Estimate& est, double t_s, Eigen::Vector3d* p_m, Eigen
   const std::size_t j = LowerBound(est, t_s - kSameTime_s * 1e-3);
   if (j >= est.size()) return false;
   const EstimateRow& b = est[j];
-  if (std::fabs(b.traj.t_s - t_s) <= kSameTime_s * 1e-3) {
+  if (std::fabs(b.t_s - t_s) <= kSameTime_s * 1e-3) {
     if (!b.valid) return false;
-    *p_m = b.traj.p_nav_m;
-    if (q != nullptr) *q = b.traj.q_nav_body.normalized();
+    *p_m = b.p_nav_m;
+    if (q != nullptr) *q = b.q_nav_body.normalized();
     return true;
   }
   if (j == 0) return false;
   const EstimateRow& a = est[j - 1];
   if (!a.valid || !b.valid) return false;
-  const double u = (t_s - a.traj.t_s) / (b.traj.t_s - a.traj.t_s);
-  *p_m = a.traj.p_nav_m + u * (b.traj.p_nav_m - a.traj.p_nav_m);
+  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
+  *p_m = a.p_nav_m + u * (b.p_nav_m - a.p_nav_m);
   if (q != nullptr) {
-    *q = a.traj.q_nav_body.normalized().slerp(u, b.traj.q_nav_body.normalized());
+    *q = a.q_nav_body.normalized().slerp(u, b.q_nav_body.normalized());
   }
   return true;
 }
@@ -190,15 +162,15 @@ SimMetrics EvaluateSim(const Estimate& est, const std::vector<csv::TrajRow>& tru
   double still_n = 0, still_ok = 0, moving_n = 0, moving_ok = 0;
   std::size_t k = 0;
   for (const auto& e : est) {
-    while (k < truth.size() && truth[k].t_s < e.traj.t_s - kSameTime_s) ++k;
+    while (k < truth.size() && truth[k].t_s < e.t_s - kSameTime_s) ++k;
     if (k >= truth.size()) break;
     const csv::TrajRow& t = truth[k];
-    if (std::fabs(t.t_s - e.traj.t_s) > kSameTime_s) continue;
+    if (std::fabs(t.t_s - e.t_s) > kSameTime_s) continue;
     ++m.matched_rows;
     if (!e.valid) continue;
-    const Eigen::Vector3d err = e.traj.p_nav_m - t.p_nav_m;
-    const double ang = AngleDeg(e.traj.q_nav_body, t.q_nav_body);
-    const Eigen::Quaterniond q_err = e.traj.q_nav_body * t.q_nav_body.conjugate();
+    const Eigen::Vector3d err = e.p_nav_m - t.p_nav_m;
+    const double ang = AngleDeg(e.q_nav_body, t.q_nav_body);
+    const Eigen::Quaterniond q_err = e.q_nav_body * t.q_nav_body.conjugate();
     if (m.valid_rows == 0) q_err_first = q_err;
     const double rot = AngleDeg(q_err * q_err_first.conjugate(), Eigen::Quaterniond::Identity());
     m.max_rotation_error_deg = m.valid_rows == 0 ? rot : std::max(m.max_rotation_error_deg, rot);
@@ -216,10 +188,10 @@ SimMetrics EvaluateSim(const Estimate& est, const std::vector<csv::TrajRow>& tru
     m.final_angle_deg = ang;
     if (t.still) {
       ++still_n;
-      still_ok += e.traj.still ? 1 : 0;
+      still_ok += e.still ? 1 : 0;
     } else {
       ++moving_n;
-      moving_ok += e.traj.still ? 0 : 1;
+      moving_ok += e.still ? 0 : 1;
     }
   }
   if (m.valid_rows > 0) {
@@ -298,8 +270,8 @@ LoopMetrics EvaluateLoop(const Estimate& est, double rest1_start_s, double rest1
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     *n = 0;
     for (const auto& e : est) {
-      if (e.valid && e.traj.t_s >= a && e.traj.t_s <= b) {
-        sum += e.traj.p_nav_m;
+      if (e.valid && e.t_s >= a && e.t_s <= b) {
+        sum += e.p_nav_m;
         ++*n;
       }
     }

@@ -16,20 +16,22 @@ constexpr double kSnippet_s = 5.0;
 // Every n-th ground-truth row of a snippet is drawn (285 Hz is far more than a plot needs).
 constexpr std::size_t kSnippetStride = 6;
 
-svg::Series Xy(const std::string& label, const std::string& color, const Estimate& est, int a,
-               int b) {
+// An estimate's positions, axis a against axis b (gaps where not valid).
+svg::Series EstimateXy(const std::string& label, const std::string& color, const Estimate& est,
+                       int a, int b) {
   svg::Series s;
   s.label = label;
   s.color = color;
   for (const auto& r : est) {
-    s.x.push_back(r.valid ? r.traj.p_nav_m[a] : kNaN);
-    s.y.push_back(r.valid ? r.traj.p_nav_m[b] : kNaN);
+    s.x.push_back(r.valid ? r.p_nav_m[a] : kNaN);
+    s.y.push_back(r.valid ? r.p_nav_m[b] : kNaN);
   }
   return s;
 }
 
-svg::Series Xy(const std::string& label, const std::string& color,
-               const std::vector<csv::TrajRow>& rows, int a, int b) {
+// A reference's positions (dashed).
+svg::Series TruthXy(const std::string& label, const std::string& color,
+                    const std::vector<csv::TrajRow>& rows, int a, int b) {
   svg::Series s;
   s.label = label;
   s.color = color;
@@ -58,8 +60,8 @@ std::string TrajectoryPlot(const std::string& title, const Estimate& est,
     p.x_label = "x (m)";
     p.y_label = v == 0 ? "y (m)" : "z (m)";
     p.equal_aspect = true;
-    if (!truth.empty()) p.series.push_back(Xy("truth", kRefColor, truth, 0, second[v]));
-    p.series.push_back(Xy("estimate", kEstColor, est, 0, second[v]));
+    if (!truth.empty()) p.series.push_back(TruthXy("truth", kRefColor, truth, 0, second[v]));
+    p.series.push_back(EstimateXy("estimate", kEstColor, est, 0, second[v]));
     f.panels.push_back(p);
   }
   return svg::Render(f);
@@ -85,16 +87,16 @@ std::string SimErrorPlot(const std::string& title, const Estimate& est,
   std::vector<bool> still_ref;
   std::size_t k = 0;
   for (const auto& r : est) {
-    while (k < truth.size() && truth[k].t_s < r.traj.t_s - 1e-6) ++k;
+    while (k < truth.size() && truth[k].t_s < r.t_s - 1e-6) ++k;
     if (k >= truth.size()) break;
-    if (std::fabs(truth[k].t_s - r.traj.t_s) > 1e-6) continue;
-    const Eigen::Vector3d d = r.traj.p_nav_m - truth[k].p_nav_m;
+    if (std::fabs(truth[k].t_s - r.t_s) > 1e-6) continue;
+    const Eigen::Vector3d d = r.p_nav_m - truth[k].p_nav_m;
     for (int i = 0; i < 3; ++i) {
-      e[i].x.push_back(r.traj.t_s);
+      e[i].x.push_back(r.t_s);
       e[i].y.push_back(r.valid ? d[i] : kNaN);
     }
-    a.x.push_back(r.traj.t_s);
-    a.y.push_back(r.valid ? AngleDeg(r.traj.q_nav_body, truth[k].q_nav_body) : kNaN);
+    a.x.push_back(r.t_s);
+    a.y.push_back(r.valid ? AngleDeg(r.q_nav_body, truth[k].q_nav_body) : kNaN);
     t_ref.push_back(truth[k].t_s);
     still_ref.push_back(truth[k].still);
   }
@@ -132,12 +134,12 @@ std::string StillnessPlot(const std::string& title, const Estimate& est,
   std::vector<double> t;
   std::vector<bool> still;
   for (const auto& r : est) {
-    stat.x.push_back(r.traj.t_s);
+    stat.x.push_back(r.t_s);
     stat.y.push_back(r.still_stat);
-    thr.x.push_back(r.traj.t_s);
+    thr.x.push_back(r.t_s);
     thr.y.push_back(r.still_threshold);
-    t.push_back(r.traj.t_s);
-    still.push_back(r.traj.still);
+    t.push_back(r.t_s);
+    still.push_back(r.still);
   }
   p.series = {stat, thr};
   svg::Band be;
@@ -224,9 +226,13 @@ std::string BroadTrajectoryPlot(const std::string& title, const Estimate& est,
   return svg::Render(f);
 }
 
-std::string BroadErrorPlot(const std::string& title, const Estimate& est,
-                           const std::vector<GroundTruthRow>& gt, const BroadMetrics& m) {
-  svg::Panel pe, pi;
+namespace {
+
+// The displacement error after each onset against the time since it, and the medians at the
+// metric's horizons.
+svg::Panel DisplacementErrorPanel(const Estimate& est, const std::vector<GroundTruthRow>& gt,
+                                  const BroadMetrics& m) {
+  svg::Panel pe;
   pe.title = "displacement error against time since each onset (log)";
   pe.x_label = "time since the end of the rest (s)";
   pe.y_label = "m";
@@ -264,7 +270,12 @@ std::string BroadErrorPlot(const std::string& title, const Estimate& est,
   }
   pe.series.push_back(med);
   if (!pe.series.empty()) pe.series.front().label = "one onset";
+  return pe;
+}
 
+// The inclination error over the whole recording, with the ground truth's motion as bands.
+svg::Panel InclinationErrorPanel(const Estimate& est, const std::vector<GroundTruthRow>& gt) {
+  svg::Panel pi;
   pi.title = "inclination error (angle between estimated and true up axis in body axes)";
   pi.x_label = "t (s)";
   pi.y_label = "deg";
@@ -290,9 +301,16 @@ std::string BroadErrorPlot(const std::string& title, const Estimate& est,
   b.opacity = 0.15;
   b.spans = svg::Spans(t, moving);
   pi.bands.push_back(b);
+  return pi;
+}
+
+}  // namespace
+
+std::string BroadErrorPlot(const std::string& title, const Estimate& est,
+                           const std::vector<GroundTruthRow>& gt, const BroadMetrics& m) {
   svg::Figure f;
   f.title = title;
-  f.panels = {pe, pi};
+  f.panels = {DisplacementErrorPanel(est, gt, m), InclinationErrorPanel(est, gt)};
   return svg::Render(f);
 }
 

@@ -83,14 +83,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::vector<csv::TrajRow> rows = eval::NaiveStrapdown(samples, options);
-  std::ofstream out(output);
-  out << csv::kTrajColumns << ",valid\n";
-  for (const auto& r : rows) {
-    csv::WriteTrajFields(out, r);
-    out << ",1\n";
-  }
-  out.flush();
-  if (!out) {
+  // Every row valid: the baseline is aligned from its first sample on.
+  csv::TrajWriter out(csv::TrajColumns::kPoseValid);
+  const bool opened = out.Open(output);
+  for (const auto& r : rows) out.Write(r);
+  if (!opened || !out.Close()) {
     std::cerr << "imupos-naive: " << output << ": cannot write\n";
     return 1;
   }

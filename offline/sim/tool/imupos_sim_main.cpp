@@ -177,8 +177,8 @@ int main(int argc, char** argv) {
     std::cerr << "imupos-sim: " << imu_path << ": cannot open for writing\n";
     return kExitIo;
   }
-  std::ofstream truth(truth_path);
-  if (!truth) {
+  imupos::csv::TrajWriter truth(imupos::csv::TrajColumns::kPose);
+  if (!truth.Open(truth_path)) {
     std::cerr << "imupos-sim: " << truth_path << ": cannot open for writing\n";
     return kExitIo;
   }
@@ -198,27 +198,19 @@ int main(int argc, char** argv) {
             << "] rad/s, accel [" << err.accel_turn_on_bias_m_s2.transpose() << "] m/s^2\n";
 
   imupos::csv::WriteImuCsvHeader(imu);
-  truth << imupos::csv::kTrajColumns << '\n';
   imupos::core::ImuSample sample;
   sim::TruthState state;
   while (simulator->Next(&sample, &state)) {
     imupos::csv::WriteImuCsvRow(imu, sample);
-    imupos::csv::TrajRow row;
-    row.t_s = imupos::core::NsToS(sample.t_ns);
-    row.p_nav_m = state.p_nav_m;
-    row.v_nav_m_s = state.v_nav_m_s;
-    row.q_nav_body = state.q_nav_body;
-    row.still = state.still;
-    imupos::csv::WriteTrajFields(truth, row);
-    truth << '\n';
+    truth.Write(sim::TruthRow(sample.t_ns, state));
   }
   imu.close();
-  truth.close();
+  const bool truth_written = truth.Close();
   if (!imu) {
     std::cerr << "imupos-sim: " << imu_path << ": write failed\n";
     return kExitIo;
   }
-  if (!truth) {
+  if (!truth_written) {
     std::cerr << "imupos-sim: " << truth_path << ": write failed\n";
     return kExitIo;
   }

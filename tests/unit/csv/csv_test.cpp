@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "imupos/core/conventions.hpp"
 #include "imupos/csv/csv.hpp"
 
 namespace imupos::csv {
@@ -65,9 +67,12 @@ TEST(TrajCsv, WrittenFieldsReadBackExactly) {
   const std::string path = ::testing::TempDir() + "/traj.csv";
   {
     std::ofstream out(path);
-    out << kTrajColumns << ",extra\n";
-    WriteTrajFields(out, row);
-    out << ",5\n";
+    out << TrajHeader(TrajColumns::kPose) << ",extra\n";
+    std::ostringstream line;
+    WriteTrajRow(line, TrajColumns::kPose, row);
+    std::string text = line.str();
+    text.insert(text.size() - 1, ",5");
+    out << text;
   }
   std::vector<TrajRow> rows;
   std::string err;
@@ -78,6 +83,70 @@ TEST(TrajCsv, WrittenFieldsReadBackExactly) {
   EXPECT_EQ(rows[0].v_nav_m_s, row.v_nav_m_s);
   EXPECT_EQ(rows[0].q_nav_body.coeffs(), row.q_nav_body.coeffs());
   EXPECT_TRUE(rows[0].still);
+  // Columns the file does not have keep their defaults.
+  EXPECT_TRUE(rows[0].valid);
+  EXPECT_EQ(rows[0].state, -1);
+  EXPECT_TRUE(std::isnan(rows[0].drift_age_s));
+  EXPECT_TRUE(std::isnan(rows[0].still_stat));
+}
+
+// The three layouts a file can have, each a leading part of the whole one.
+TEST(TrajCsv, HeadersArePrefixesOfTheWholeLayout) {
+  const std::string pose = "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still";
+  EXPECT_EQ(TrajHeader(TrajColumns::kPose), pose);
+  EXPECT_EQ(TrajHeader(TrajColumns::kPoseValid), pose + ",valid");
+  EXPECT_EQ(TrajHeader(TrajColumns::kAll),
+            pose + ",valid,state,drift_age_s,still_stat,still_threshold");
+}
+
+// An estimator output through the one conversion, the writer and the reader: every column
+// back, the detector's values as written (6 significant digits, nan where there are none).
+TEST(TrajCsv, EstimatorRowsRoundTripThroughTheWholeLayout) {
+  core::PoseEstimate pose;
+  pose.t_ns = 2'500'000'001;
+  pose.valid = true;
+  pose.p_nav_m = {1.0 / 3.0, 2, -3};
+  pose.v_nav_m_s = {0.25, 0, 0};
+  pose.q_nav_body = Eigen::Quaterniond(0.6, 0.8, 0, 0);
+  pose.still = false;
+  pose.time_since_zupt_s = 1.25;
+  core::StillnessInfo stillness;
+  stillness.state = core::MotionState::kMoving;
+  stillness.statistic = 41.5;
+  stillness.threshold = 3.0;
+  std::vector<TrajRow> written = {ToTrajRow(pose, stillness), ToTrajRow(pose, stillness)};
+  written[1].still_stat = kNoValue;
+  written[1].still_threshold = kNoValue;
+  const std::string path = ::testing::TempDir() + "/traj_all.csv";
+  TrajWriter out(TrajColumns::kAll);
+  ASSERT_TRUE(out.Open(path));
+  for (const auto& r : written) out.Write(r);
+  ASSERT_TRUE(out.Close());
+  EXPECT_EQ(out.rows(), 2u);
+  std::vector<TrajRow> rows;
+  std::vector<std::size_t> lines;
+  std::string err;
+  ASSERT_TRUE(ReadTrajCsv(path, &rows, &err, &lines)) << err;
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(lines, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(rows[0].t_s, core::NsToS(pose.t_ns));
+  EXPECT_EQ(rows[0].p_nav_m, pose.p_nav_m);
+  EXPECT_TRUE(rows[0].valid);
+  EXPECT_FALSE(rows[0].still);
+  EXPECT_EQ(rows[0].state, static_cast<int>(core::MotionState::kMoving));
+  EXPECT_EQ(rows[0].drift_age_s, 1.25);
+  EXPECT_EQ(rows[0].still_stat, 41.5);
+  EXPECT_EQ(rows[0].still_threshold, 3.0);
+  EXPECT_TRUE(std::isnan(rows[1].still_stat));
+  EXPECT_TRUE(std::isnan(rows[1].still_threshold));
+  std::ifstream in(path);
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  std::getline(in, line);
+  const std::string tail = ",0,1,2,1.25,nan,nan";  // still, valid, state, drift age, detector
+  ASSERT_GT(line.size(), tail.size());
+  EXPECT_EQ(line.substr(line.size() - tail.size()), tail) << line;
 }
 
 TEST(ImuCsv, WrittenSamplesReadBackExactly) {

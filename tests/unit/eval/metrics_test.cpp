@@ -41,7 +41,7 @@ std::vector<csv::TrajRow> Truth() {
 
 TEST(SimMetrics, PerfectTrajectoryHasZeroError) {
   const auto truth = Truth();
-  const SimMetrics m = EvaluateSim(EstimateFromRows(truth), truth);
+  const SimMetrics m = EvaluateSim(truth, truth);
   EXPECT_EQ(m.matched_rows, truth.size());
   EXPECT_EQ(m.valid_rows, truth.size());
   EXPECT_EQ(m.final_error_norm_m, 0.0);
@@ -65,7 +65,7 @@ TEST(SimMetrics, KnownOffsetAndRotationAreReported) {
                                       2.0 * kRad, Eigen::Vector3d(1, 2, 3).normalized()));
     r.still = !r.still;  // every call wrong
   }
-  const SimMetrics m = EvaluateSim(EstimateFromRows(rows), truth);
+  const SimMetrics m = EvaluateSim(rows, truth);
   EXPECT_TRUE(m.final_error_m.isApprox(Eigen::Vector3d(0.1, -0.2, 0.3), 1e-12));
   EXPECT_NEAR(m.final_error_norm_m, std::sqrt(0.14), 1e-12);
   EXPECT_TRUE(m.max_abs_error_m.isApprox(Eigen::Vector3d(0.1, 0.2, 0.3), 1e-12));
@@ -78,12 +78,12 @@ TEST(SimMetrics, KnownOffsetAndRotationAreReported) {
 
 TEST(SimMetrics, InvalidRowsAndUnmatchedTimesAreSkipped) {
   const auto truth = Truth();
-  Estimate est = EstimateFromRows(truth);
+  Estimate est = truth;
   for (std::size_t i = 0; i < 100; ++i) {
     est[i].valid = false;
-    est[i].traj.p_nav_m.x() += 5.0;  // wrong while not valid: must not count
+    est[i].p_nav_m.x() += 5.0;  // wrong while not valid: must not count
   }
-  est.back().traj.t_s += 0.003;  // no truth at this time
+  est.back().t_s += 0.003;  // no truth at this time
   const SimMetrics m = EvaluateSim(est, truth);
   EXPECT_EQ(m.matched_rows, truth.size() - 1);
   EXPECT_EQ(m.valid_rows, truth.size() - 101);
@@ -126,9 +126,9 @@ Estimate EstimateOf(const std::vector<GroundTruthRow>& gt, double yaw_rad) {
   Estimate est;
   for (const auto& g : gt) {
     EstimateRow r;
-    r.traj.t_s = g.t_s;
-    r.traj.p_nav_m = Rz(-yaw_rad) * (g.p_m - gt.front().p_m);
-    r.traj.q_nav_body = Rz(-yaw_rad) * g.q_enu_body;
+    r.t_s = g.t_s;
+    r.p_nav_m = Rz(-yaw_rad) * (g.p_m - gt.front().p_m);
+    r.q_nav_body = Rz(-yaw_rad) * g.q_enu_body;
     est.push_back(r);
   }
   return est;
@@ -156,10 +156,9 @@ TEST(BroadMetrics, DisplacementErrorIsMeasuredInTheGroundTruthFrame) {
   // 0.1 m too far along the estimate's x from 0.5 s after the first onset to the next rest, and a 3
   // deg tilt error about body x during all motion.
   for (auto& r : est) {
-    if (r.traj.t_s >= 5.5 && r.traj.t_s < 12.0) r.traj.p_nav_m.x() += 0.1;
-    const bool moving =
-        (r.traj.t_s >= 5.0 && r.traj.t_s <= 9.0) || (r.traj.t_s >= 17.0 && r.traj.t_s <= 21.0);
-    if (moving) r.traj.q_nav_body = r.traj.q_nav_body * Rx(3.0 * kRad);
+    if (r.t_s >= 5.5 && r.t_s < 12.0) r.p_nav_m.x() += 0.1;
+    const bool moving = (r.t_s >= 5.0 && r.t_s <= 9.0) || (r.t_s >= 17.0 && r.t_s <= 21.0);
+    if (moving) r.q_nav_body = r.q_nav_body * Rx(3.0 * kRad);
   }
   const BroadMetrics m = EvaluateBroad(est, gt);
   ASSERT_EQ(m.onsets.size(), 2u);
@@ -212,18 +211,18 @@ TEST(LoopMetrics, DistanceBetweenRestMeans) {
   Estimate est;
   for (int k = 0; k <= 400; ++k) {
     EstimateRow r;
-    r.traj.t_s = k * 0.1;
-    if (r.traj.t_s <= 10.0) {
-      r.traj.p_nav_m = Eigen::Vector3d::Zero();
-    } else if (r.traj.t_s >= 30.0) {
-      r.traj.p_nav_m = {0.3, 0.4, 0.12};
+    r.t_s = k * 0.1;
+    if (r.t_s <= 10.0) {
+      r.p_nav_m = Eigen::Vector3d::Zero();
+    } else if (r.t_s >= 30.0) {
+      r.p_nav_m = {0.3, 0.4, 0.12};
     } else {
-      r.traj.p_nav_m = {5, 5, 5};
+      r.p_nav_m = {5, 5, 5};
     }
     est.push_back(r);
   }
   est[3].valid = false;
-  est[3].traj.p_nav_m = {100, 100, 100};  // invalid rows do not count
+  est[3].p_nav_m = {100, 100, 100};  // invalid rows do not count
   const LoopMetrics m = EvaluateLoop(est, 0.0, 9.95, 30.0, 40.0);
   EXPECT_EQ(m.rows1, 99u);
   EXPECT_EQ(m.rows2, 101u);
@@ -235,9 +234,9 @@ TEST(LoopMetrics, DistanceBetweenRestMeans) {
 TEST(SampleEstimate, InterpolatesAndRefusesOutsideOrInvalid) {
   Estimate est(3);
   for (int k = 0; k < 3; ++k) {
-    est[k].traj.t_s = k;
-    est[k].traj.p_nav_m = {2.0 * k, 0, 0};
-    est[k].traj.q_nav_body = Rz(0.2 * k);
+    est[k].t_s = k;
+    est[k].p_nav_m = {2.0 * k, 0, 0};
+    est[k].q_nav_body = Rz(0.2 * k);
   }
   est[2].valid = false;
   Eigen::Vector3d p;
@@ -270,7 +269,7 @@ TEST(JsonLine, FlatObjectWithNullForNonFinite) {
 
 TEST(Estimate, ReadsTheReplayColumnsWhenPresent) {
   const std::string path = ::testing::TempDir() + "/traj.csv";
-  std::ofstream(path) << csv::kTrajColumns
+  std::ofstream(path) << "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still"
                       << ",valid,state,drift_age_s,still_stat,still_threshold\n"
                       << "0,0,0,0,0,0,0,1,0,0,0,0,0,0,0,inf,1\n"
                       << "0.01,1,2,3,0,0,0,1,0,0,0,1,1,1,0,0.5,3\n";
@@ -281,17 +280,17 @@ TEST(Estimate, ReadsTheReplayColumnsWhenPresent) {
   EXPECT_FALSE(est[0].valid);
   EXPECT_TRUE(std::isinf(est[0].still_stat));
   EXPECT_TRUE(est[1].valid);
-  EXPECT_TRUE(est[1].traj.still);
+  EXPECT_TRUE(est[1].still);
   EXPECT_EQ(est[1].state, 1);
   EXPECT_EQ(est[1].still_threshold, 3.0);
-  EXPECT_EQ(est[1].traj.p_nav_m, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(est[1].p_nav_m, Eigen::Vector3d(1, 2, 3));
 }
 
 TEST(Plots, AreSvgDocumentsOfBoundedSize) {
   const auto truth = Truth();
-  Estimate est = EstimateFromRows(truth);
+  Estimate est = truth;
   for (auto& r : est) {
-    r.still_stat = r.traj.still ? 0.8 : 40.0;
+    r.still_stat = r.still ? 0.8 : 40.0;
     r.still_threshold = 3.0;
   }
   std::vector<double> t;

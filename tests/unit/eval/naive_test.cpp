@@ -9,20 +9,6 @@
 namespace imupos::eval {
 namespace {
 
-std::vector<csv::TrajRow> TruthRows(const sim::SimulatedRun& run) {
-  std::vector<csv::TrajRow> rows;
-  for (const auto& t : run.truth) {
-    csv::TrajRow r;
-    r.t_s = t.t_s;
-    r.p_nav_m = t.p_nav_m;
-    r.v_nav_m_s = t.v_nav_m_s;
-    r.q_nav_body = t.q_nav_body;
-    r.still = t.still;
-    rows.push_back(r);
-  }
-  return rows;
-}
-
 // With an ideal sensor the naive strapdown is only integration error: the 1 m move must come out
 // within a millimetre, and a tilted start must be levelled.
 TEST(NaiveStrapdown, IdealSensorFollowsTheTruth) {
@@ -32,7 +18,7 @@ TEST(NaiveStrapdown, IdealSensorFollowsTheTruth) {
   const auto run = sim::Simulate(sim::MakeScenario("diagonal_return_1m", o), sim::IdealModel(), 1);
   const auto est = NaiveStrapdown(run.samples);
   ASSERT_EQ(est.size(), run.samples.size());
-  const SimMetrics m = EvaluateSim(EstimateFromRows(est), TruthRows(run));
+  const SimMetrics m = EvaluateSim(est, sim::TruthRows(run));
   EXPECT_LT(m.max_abs_error_m.maxCoeff(), 1e-3);
   EXPECT_LT(m.max_angle_deg, 1e-3);
 }

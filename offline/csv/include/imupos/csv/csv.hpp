@@ -1,11 +1,14 @@
 // CSV files of the tools: the replay input (IMU.csv), the trajectory (TRAJ.csv, also used for
-// simulator truth) and a generic numeric reader. Columns are found by name; extra ones ignored.
+// simulator truth: its layout is here and nowhere else) and a generic numeric reader. Columns are
+// found by name; extra ones ignored.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <fstream>
 #include <iosfwd>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,19 +41,63 @@ void WriteImuCsvRow(std::ostream& os, const core::ImuSample& sample);
 // Seconds (as in the files) to the core's integer nanoseconds, rounded to the nearest ns.
 std::int64_t SecondsToNs(double t_s);
 
-// One row of TRAJ.csv: t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still
+// A cell a row does not have (a TRAJ.csv column absent from the file); written as "nan".
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
+// TRAJ.csv, the trajectory file of every imupos tool: one row per sample, in the nav frame
+// (conventions.hpp). Its columns, in this order:
+//   t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still   the pose (TrajColumns::kPose)
+//   valid                                                       an estimate's (kPoseValid)
+//   state,drift_age_s,still_stat,still_threshold                the estimator's (kAll)
+// A file holds the pose and, after it, none, the first or all of the others: the simulator's
+// truth the pose only (imupos-sim, imupos-headset --truth), the naive baseline the pose and
+// valid (imupos-naive), the estimator's outputs all (imupos-replay, imupos-listen).
+enum class TrajColumns { kPose, kPoseValid, kAll };
+
+// One row of TRAJ.csv, the whole layout. Columns a file does not have keep these defaults.
 struct TrajRow {
   double t_s = 0.0;
   Eigen::Vector3d p_nav_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_nav_m_s = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_nav_body = Eigen::Quaterniond::Identity();
   bool still = false;
+  bool valid = true;  // aligned (core::PoseEstimate::valid); a file without it: every row
+  int state = -1;     // core::MotionState as an integer, -1 when absent
+  double drift_age_s = kNoValue;      // time since the last zero-velocity update
+  double still_stat = kNoValue;       // the stillness detector's statistic ...
+  double still_threshold = kNoValue;  // ... and the threshold it is compared with
 };
 
-// The header of TRAJ.csv; the tools append their extra columns after these.
-extern const char* const kTrajColumns;  // "t_s,px_m,...,still"
-bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::string* error);
-// Writes the fixed columns of a row (no newline), with enough digits to round-trip doubles.
-void WriteTrajFields(std::ostream& os, const TrajRow& row);
+// The row of one estimator output: the pose and the detector state of the same sample.
+TrajRow ToTrajRow(const core::PoseEstimate& pose, const core::StillnessInfo& stillness);
+
+// The header line (no newline) of a file with these columns.
+std::string TrajHeader(TrajColumns columns);
+// Writes one row (with its newline). The pose with enough digits to round-trip doubles, valid
+// and state as integers, drift_age_s with 9 and the detector's values with 6 significant digits.
+void WriteTrajRow(std::ostream& os, TrajColumns columns, const TrajRow& row);
+
+// A TRAJ.csv being written: the header on Open, then one Write per row.
+class TrajWriter {
+ public:
+  explicit TrajWriter(TrajColumns columns) : columns_(columns) {}
+  // False when the file cannot be opened for writing.
+  bool Open(const std::string& path);
+  bool is_open() const { return out_.is_open(); }
+  void Write(const TrajRow& row);
+  // Flushes and closes; false when a write failed. True when the file was not open.
+  bool Close();
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  TrajColumns columns_;
+  std::ofstream out_;
+  std::uint64_t rows_ = 0;
+};
+
+// Reads a TRAJ.csv: the pose columns are required, the others read by name where present (any
+// order, extra columns ignored). line_numbers, when given, gets each row's 1-based file line.
+bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::string* error,
+                 std::vector<std::size_t>* line_numbers = nullptr);
 
 }  // namespace imupos::csv

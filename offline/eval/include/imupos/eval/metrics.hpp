@@ -22,22 +22,14 @@ namespace imupos::eval {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
-// One row of an estimated trajectory: the TRAJ.csv fields, plus the replay tool's extra columns
-// when present (otherwise valid = true and the detector fields NaN).
-struct EstimateRow {
-  csv::TrajRow traj;
-  bool valid = true;
-  int state = -1;  // core::MotionState as written by imupos-replay, -1 when absent
-  double still_stat = kNaN;
-  double still_threshold = kNaN;
-};
+// An estimated trajectory: TRAJ.csv rows (csv.hpp) in time order. A file without the
+// estimator's columns reads as valid rows with state -1 and the detector fields NaN.
+using EstimateRow = csv::TrajRow;
 using Estimate = std::vector<EstimateRow>;
 
-// Reads a TRAJ.csv (csv::ReadTrajCsv) and its optional valid/state/still_stat/still_threshold
-// columns. Rows must be in time order. False with "FILE:LINE: problem" in *error otherwise.
+// Reads a TRAJ.csv (csv::ReadTrajCsv, with whatever estimator columns it has). Rows must be in
+// time order. False with "FILE:LINE: problem" in *error otherwise.
 bool ReadEstimate(const std::string& path, Estimate* out, std::string* error);
-// Wraps plain trajectory rows (e.g. from an in-process run) as an estimate, all rows valid.
-Estimate EstimateFromRows(const std::vector<csv::TrajRow>& rows);
 
 // BROAD ground truth: t_s,px_m,py_m,pz_m,qw,qx,qy,qz,movement. NaN cells are kept as NaN.
 struct GroundTruthRow {
