@@ -3,6 +3,7 @@
 # configuration and QoS file) and files a test writes into its own temporary directory. One
 # folder per module.
 #   core     the estimator's parts and DeviceEstimator on analytic inputs
+#   cli      the programs' shared main (RunProgram)
 #   csv      the CSV readers and writers
 #   config   the key table, loading, writing, the shipped config/imupos.yaml and profiles
 #   sim      the simulator's exact truth and datasheet sensors (and the imupos-sim tool)
@@ -16,11 +17,13 @@ add_executable(imupos_unit_tests
   core/bias_test.cpp
   core/attitude_test.cpp
   core/estimator_test.cpp
+  cli/program_test.cpp
   csv/csv_test.cpp
   support/loopback_guard_test.cpp)
 target_include_directories(imupos_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
-target_link_libraries(imupos_unit_tests PRIVATE imupos::core imupos::csv imupos_test_support
-                                                GTest::gtest_main imupos::build_flags)
+target_link_libraries(imupos_unit_tests PRIVATE imupos::core imupos::csv imupos::cli
+                                                imupos_test_support GTest::gtest_main
+                                                imupos::build_flags)
 gtest_discover_tests(imupos_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(config)
