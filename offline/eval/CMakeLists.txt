@@ -14,4 +14,4 @@ target_link_libraries(imupos_eval PUBLIC imupos::core imupos::csv Eigen3::Eigen
 add_executable(imupos-eval tool/eval_main.cpp)
 target_link_libraries(imupos-eval PRIVATE imupos::eval imupos::cli imupos::build_flags)
 add_executable(imupos-naive tool/naive_main.cpp)
-target_link_libraries(imupos-naive PRIVATE imupos::eval imupos::build_flags)
+target_link_libraries(imupos-naive PRIVATE imupos::eval imupos::cli imupos::build_flags)

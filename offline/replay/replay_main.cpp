@@ -4,17 +4,24 @@
 // Exit codes: 0 done; 1 input/output file problem; 2 usage or configuration error.
 #include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "imupos/cli/program.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/core/estimator.hpp"
 #include "imupos/csv/csv.hpp"
 
 namespace {
+
+namespace cli = imupos::cli;
+namespace config = imupos::config;
+namespace core = imupos::core;
+namespace csv = imupos::csv;
+
+constexpr int kExitFile = cli::kExitFailure;
+constexpr int kExitConfig = cli::kExitUsage;
 
 constexpr const char* kUsage =
     "usage: imupos-replay [--config FILE] --input IMU.csv --output TRAJ.csv\n"
@@ -27,116 +34,109 @@ constexpr const char* kUsage =
     "q Hamilton w first rotating body to nav). Without --config the shipped defaults are used.\n"
     "A summary goes to stderr. Exit codes: 0 ok, 1 file error, 2 usage/configuration error.\n";
 
+const cli::Program kProgram{"imupos-replay", kUsage};
+
 struct Args {
   std::string config, input, output;
   bool print_config = false;
 };
 
-bool ParseArgs(int argc, char** argv, Args* a, std::string* err) {
+cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto value = [&](std::string* out) {
-      if (i + 1 >= argc) {
-        *err = k + " needs a value";
-        return false;
-      }
+      if (i + 1 >= argc) throw cli::UsageError(k + " needs a value");
       *out = argv[++i];
-      return true;
     };
     if (k == "--config") {
-      if (!value(&a->config)) return false;
+      value(&a->config);
     } else if (k == "--input") {
-      if (!value(&a->input)) return false;
+      value(&a->input);
     } else if (k == "--output") {
-      if (!value(&a->output)) return false;
+      value(&a->output);
     } else if (k == "--print-config") {
       a->print_config = true;
-    } else if (k == "--help" || k == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
+    } else if (cli::IsHelp(k)) {
+      return cli::Parsed::kHelp;
     } else {
-      *err = "unknown argument '" + k + "'";
-      return false;
+      throw cli::UsageError("unknown argument '" + k + "'");
     }
   }
   if (!a->print_config && (a->input.empty() || a->output.empty())) {
-    *err = "--input and --output are required";
+    throw cli::UsageError("--input and --output are required");
+  }
+  return cli::Parsed::kRun;
+}
+
+// The configuration of --config, or the shipped defaults; false (after saying why) when rejected.
+bool LoadConfig(const std::string& path, config::Config* cfg) {
+  if (path.empty()) return true;
+  const config::LoadResult loaded = config::LoadFile(path);
+  if (!loaded.ok) {
+    std::cerr << "imupos-replay: configuration " << path << " rejected:\n";
+    for (const auto& e : loaded.errors) std::cerr << "  " << e << "\n";
+    return false;
+  }
+  *cfg = loaded.config;
+  return true;
+}
+
+// The estimator's outputs for every accepted sample, and how long the estimator took.
+struct Estimated {
+  struct Output {
+    core::PoseEstimate pose;
+    core::StillnessInfo still;
+  };
+  std::vector<Output> outputs;
+  double elapsed_s = 0.0;
+};
+
+// Estimates first (timed on its own), writing comes after: the speed figure is the estimator's.
+Estimated Estimate(const std::vector<core::ImuSample>& samples, core::DeviceEstimator* estimator) {
+  Estimated e;
+  e.outputs.reserve(samples.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& s : samples) {
+    if (estimator->Step(s).accepted())
+      e.outputs.push_back({estimator->pose(), estimator->stillness()});
+  }
+  e.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return e;
+}
+
+struct Period {
+  double start_s, end_s;
+};
+
+// Writes TRAJ.csv and finds the rests on the way; false (after saying why) on a file error.
+bool WriteTrajectory(const std::string& path, const Estimated& estimated,
+                     std::vector<Period>* rests) {
+  csv::TrajWriter out(csv::TrajColumns::kAll);
+  if (!out.Open(path)) {
+    std::cerr << "imupos-replay: " << path << ": cannot open for writing\n";
+    return false;
+  }
+  bool in_rest = false;
+  for (const auto& o : estimated.outputs) {
+    const csv::TrajRow row = csv::ToTrajRow(o.pose, o.still);
+    out.Write(row);
+    const bool rest_now = o.still.state == core::MotionState::kStill;
+    if (rest_now && !in_rest) rests->push_back({row.t_s, row.t_s});
+    if (rest_now) rests->back().end_s = row.t_s;
+    in_rest = rest_now;
+  }
+  if (!out.Close()) {
+    std::cerr << "imupos-replay: " << path << ": write failed\n";
     return false;
   }
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace imupos;
-  Args args;
-  std::string err;
-  if (!ParseArgs(argc, argv, &args, &err)) {
-    std::cerr << "imupos-replay: " << err << "\n\n" << kUsage;
-    return 2;
-  }
-  config::Config cfg;
-  if (!args.config.empty()) {
-    const config::LoadResult loaded = config::LoadFile(args.config);
-    if (!loaded.ok) {
-      std::cerr << "imupos-replay: configuration " << args.config << " rejected:\n";
-      for (const auto& e : loaded.errors) std::cerr << "  " << e << "\n";
-      return 2;
-    }
-    cfg = loaded.config;
-  }
-  if (args.print_config) {
-    std::cout << config::ToYaml(cfg);
-    if (args.input.empty()) return 0;
-  }
-
-  std::vector<core::ImuSample> samples;
-  if (!csv::ReadImuCsv(args.input, &samples, &err)) {
-    std::cerr << "imupos-replay: " << err << "\n";
-    return 1;
-  }
-  csv::TrajWriter out(csv::TrajColumns::kAll);
-  if (!out.Open(args.output)) {
-    std::cerr << "imupos-replay: " << args.output << ": cannot open for writing\n";
-    return 1;
-  }
-
-  core::DeviceEstimator estimator(cfg.estimator);
-  // Estimate first (timed on its own), then write: the speed figure is the estimator's.
-  struct Out {
-    core::PoseEstimate pose;
-    core::StillnessInfo still;
-  };
-  std::vector<Out> results;
-  results.reserve(samples.size());
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& s : samples) {
-    if (estimator.Step(s).accepted()) results.push_back({estimator.pose(), estimator.stillness()});
-  }
-  const double elapsed_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  struct Period {
-    double start_s, end_s;
-  };
-  std::vector<Period> rests;
-  bool in_rest = false;
-  for (const Out& r : results) {
-    const csv::TrajRow row = csv::ToTrajRow(r.pose, r.still);
-    out.Write(row);
-    const bool rest_now = r.still.state == core::MotionState::kStill;
-    if (rest_now && !in_rest) rests.push_back({row.t_s, row.t_s});
-    if (rest_now) rests.back().end_s = row.t_s;
-    in_rest = rest_now;
-  }
-  if (!out.Close()) {
-    std::cerr << "imupos-replay: " << args.output << ": write failed\n";
-    return 1;
-  }
-
-  const core::SampleCounters& c = estimator.counters();
-  std::fprintf(stderr, "imupos-replay: %s\n", args.input.c_str());
+// The summary on stderr: samples accepted and rejected by reason, gaps, rests, speed.
+void PrintSummary(const std::string& input, const std::vector<core::ImuSample>& samples,
+                  const core::SampleCounters& c, const std::vector<Period>& rests,
+                  double elapsed_s) {
+  std::fprintf(stderr, "imupos-replay: %s\n", input.c_str());
   std::fprintf(stderr, "  samples read      %zu\n", samples.size());
   std::fprintf(stderr, "  accepted          %llu\n", static_cast<unsigned long long>(c.accepted));
   std::fprintf(stderr, "  rejected          %llu\n",
@@ -157,5 +157,34 @@ int main(int argc, char** argv) {
                "  estimator time    %.3f s for %.1f s of data (%.0fx real time, %.2f us/sample)\n",
                elapsed_s, span_s, elapsed_s > 0 ? span_s / elapsed_s : 0.0,
                samples.empty() ? 0.0 : 1e6 * elapsed_s / static_cast<double>(samples.size()));
-  return 0;
+}
+
+int Run(const Args& args) {
+  config::Config cfg;
+  if (!LoadConfig(args.config, &cfg)) return kExitConfig;
+  if (args.print_config) {
+    std::cout << config::ToYaml(cfg);
+    if (args.input.empty()) return cli::kExitOk;
+  }
+  std::vector<core::ImuSample> samples;
+  std::string err;
+  if (!csv::ReadImuCsv(args.input, &samples, &err)) {
+    std::cerr << "imupos-replay: " << err << "\n";
+    return kExitFile;
+  }
+  core::DeviceEstimator estimator(cfg.estimator);
+  const Estimated estimated = Estimate(samples, &estimator);
+  std::vector<Period> rests;
+  if (!WriteTrajectory(args.output, estimated, &rests)) return kExitFile;
+  PrintSummary(args.input, samples, estimator.counters(), rests, estimated.elapsed_s);
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  return cli::RunProgram(
+      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &args); },
+      [&] { return Run(args); });
 }

@@ -3,26 +3,26 @@
 // of JSON for scripts.
 //
 // Exit codes: 0 done; 1 a file could not be read or written; 2 usage error.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "imupos/cli/parse.hpp"
+#include "imupos/cli/program.hpp"
 #include "imupos/eval/metrics.hpp"
 #include "imupos/eval/plots.hpp"
 
 namespace {
 
+namespace cli = imupos::cli;
+using namespace imupos::eval;
 using imupos::cli::ParseDouble;
+using imupos::cli::UsageError;
 
-constexpr int kExitOk = 0;
-constexpr int kExitFile = 1;
-constexpr int kExitUsage = 2;
+constexpr int kExitFile = cli::kExitFailure;
 
 constexpr const char* kUsage =
     "usage: imupos-eval --traj TRAJ.csv (--truth-sim TRUTH.csv | --truth-broad GT.csv |\n"
@@ -45,9 +45,61 @@ constexpr const char* kUsage =
     "  --label TEXT        a name carried into the JSON and the plot titles\n"
     "Exit codes: 0 ok, 1 file error, 2 usage error.\n";
 
-int Usage(const std::string& message) {
-  std::cerr << "imupos-eval: " << message << "\n\n" << kUsage;
-  return kExitUsage;
+const cli::Program kProgram{"imupos-eval", kUsage};
+
+struct Args {
+  std::string traj_path, sim_path, broad_path, svg_prefix, label;
+  bool json = false, loop = false;
+  double loop_t[4] = {0, 0, 0, 0};
+};
+
+// --loop A B C D, from argv[*i + 1] on.
+void ParseLoop(int argc, char** argv, int* i, Args* a) {
+  if (*i + 4 >= argc) throw UsageError("--loop needs four times (s)");
+  for (double& t : a->loop_t) {
+    ++*i;
+    if (!ParseDouble(argv[*i], &t)) {
+      throw UsageError(std::string("--loop: '") + argv[*i] + "' is not a number");
+    }
+  }
+  if (!(a->loop_t[0] <= a->loop_t[1] && a->loop_t[2] <= a->loop_t[3])) {
+    throw UsageError("--loop: each rest must have start <= end");
+  }
+  a->loop = true;
+}
+
+cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&](std::string* out) {
+      if (i + 1 >= argc) throw UsageError(k + " needs a value");
+      *out = argv[++i];
+    };
+    if (cli::IsHelp(k)) {
+      return cli::Parsed::kHelp;
+    } else if (k == "--traj") {
+      value(&a->traj_path);
+    } else if (k == "--truth-sim") {
+      value(&a->sim_path);
+    } else if (k == "--truth-broad") {
+      value(&a->broad_path);
+    } else if (k == "--svg-prefix") {
+      value(&a->svg_prefix);
+    } else if (k == "--label") {
+      value(&a->label);
+    } else if (k == "--json") {
+      a->json = true;
+    } else if (k == "--loop") {
+      ParseLoop(argc, argv, &i, a);
+    } else {
+      throw UsageError("unknown argument '" + k + "'");
+    }
+  }
+  if (a->traj_path.empty()) throw UsageError("--traj is required");
+  const int modes =
+      (a->sim_path.empty() ? 0 : 1) + (a->broad_path.empty() ? 0 : 1) + (a->loop ? 1 : 0);
+  if (modes != 1) throw UsageError("give exactly one of --truth-sim, --truth-broad, --loop");
+  return cli::Parsed::kRun;
 }
 
 bool WriteFile(const std::string& path, const std::string& text) {
@@ -61,186 +113,166 @@ bool WriteFile(const std::string& path, const std::string& text) {
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace imupos::eval;
-  std::string traj_path, sim_path, broad_path, svg_prefix, label;
-  bool json = false, loop = false;
-  double loop_t[4] = {0, 0, 0, 0};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= argc) return false;
-      *out = argv[++i];
-      return true;
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return kExitOk;
-    } else if (a == "--traj") {
-      if (!value(&traj_path)) return Usage("--traj needs a value");
-    } else if (a == "--truth-sim") {
-      if (!value(&sim_path)) return Usage("--truth-sim needs a value");
-    } else if (a == "--truth-broad") {
-      if (!value(&broad_path)) return Usage("--truth-broad needs a value");
-    } else if (a == "--svg-prefix") {
-      if (!value(&svg_prefix)) return Usage("--svg-prefix needs a value");
-    } else if (a == "--label") {
-      if (!value(&label)) return Usage("--label needs a value");
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--loop") {
-      if (i + 4 >= argc) return Usage("--loop needs four times (s)");
-      for (double& t : loop_t) {
-        if (!ParseDouble(argv[++i], &t))
-          return Usage(std::string("--loop: '") + argv[i] + "' is not a number");
-      }
-      if (!(loop_t[0] <= loop_t[1] && loop_t[2] <= loop_t[3])) {
-        return Usage("--loop: each rest must have start <= end");
-      }
-      loop = true;
-    } else {
-      return Usage("unknown argument '" + a + "'");
-    }
+void PrintSim(const SimMetrics& m, JsonLine* j) {
+  const char* axis = "xyz";
+  std::printf("  rows matched %zu, valid %zu\n", m.matched_rows, m.valid_rows);
+  std::printf("  final position error  x %+.4f  y %+.4f  z %+.4f  |e| %.4f m\n",
+              m.final_error_m.x(), m.final_error_m.y(), m.final_error_m.z(), m.final_error_norm_m);
+  std::printf("  max |position error|  x %.4f  y %.4f  z %.4f m\n", m.max_abs_error_m.x(),
+              m.max_abs_error_m.y(), m.max_abs_error_m.z());
+  std::printf("  attitude error        final %.4f  max %.4f  RMS %.4f deg\n", m.final_angle_deg,
+              m.max_angle_deg, m.rms_angle_deg);
+  std::printf("  rotation error        final %.4f  max %.4f deg (since alignment)\n",
+              m.final_rotation_error_deg, m.max_rotation_error_deg);
+  std::printf("  stillness agreement   still %.1f %%  moving %.1f %%\n", 100.0 * m.still_agreement,
+              100.0 * m.moving_agreement);
+  std::printf("  axes moved (range > %.2f m):", kMovedAxisRange_m);
+  for (int a = 0; a < 3; ++a) {
+    std::printf(" %c %s (%.3f m)", axis[a], m.moved[a] ? "moved" : "still", m.truth_range_m[a]);
   }
-  if (traj_path.empty()) return Usage("--traj is required");
-  const int modes = (sim_path.empty() ? 0 : 1) + (broad_path.empty() ? 0 : 1) + (loop ? 1 : 0);
-  if (modes != 1) return Usage("give exactly one of --truth-sim, --truth-broad, --loop");
+  std::printf("\n");
+  j->Add("mode", "sim").Add("valid_rows", static_cast<double>(m.valid_rows));
+  for (int a = 0; a < 3; ++a) j->Add("final_" + std::string(1, axis[a]) + "_m", m.final_error_m[a]);
+  j->Add("final_norm_m", m.final_error_norm_m);
+  for (int a = 0; a < 3; ++a) j->Add("max_" + std::string(1, axis[a]) + "_m", m.max_abs_error_m[a]);
+  for (int a = 0; a < 3; ++a) j->Add("moved_" + std::string(1, axis[a]), m.moved[a] ? 1.0 : 0.0);
+  j->Add("angle_final_deg", m.final_angle_deg)
+      .Add("angle_max_deg", m.max_angle_deg)
+      .Add("rotation_error_max_deg", m.max_rotation_error_deg)
+      .Add("rotation_error_final_deg", m.final_rotation_error_deg)
+      .Add("angle_rms_deg", m.rms_angle_deg)
+      .Add("still_agreement", m.still_agreement)
+      .Add("moving_agreement", m.moving_agreement);
+}
 
+int RunSim(const Args& args, const Estimate& est, const std::string& title, JsonLine* j) {
   std::string err;
-  Estimate est;
-  if (!ReadEstimate(traj_path, &est, &err)) {
+  std::vector<imupos::csv::TrajRow> truth;
+  if (!imupos::csv::ReadTrajCsv(args.sim_path, &truth, &err)) {
     std::cerr << "imupos-eval: " << err << "\n";
     return kExitFile;
   }
-  const std::string title = label.empty() ? traj_path : label;
-  JsonLine j;
-  j.Add("label", label).Add("traj", traj_path);
-  std::printf("imupos-eval: %s (%zu rows)\n", traj_path.c_str(), est.size());
+  const SimMetrics m = EvaluateSim(est, truth);
+  if (m.matched_rows == 0) {
+    std::cerr << "imupos-eval: no estimate row matches a truth time\n";
+    return kExitFile;
+  }
+  // An estimate that never became valid (never aligned) is a result, not a file error: its
+  // metrics are NaN (null in the JSON).
+  if (m.valid_rows == 0) std::fprintf(stderr, "imupos-eval: the estimate is never valid\n");
+  PrintSim(m, j);
+  if (args.svg_prefix.empty()) return cli::kExitOk;
+  std::vector<double> t;
+  std::vector<bool> still;
+  for (const auto& r : truth) {
+    t.push_back(r.t_s);
+    still.push_back(r.still);
+  }
+  const std::string& prefix = args.svg_prefix;
+  if (!WriteFile(prefix + "_trajectory.svg", TrajectoryPlot(title, est, truth)) ||
+      !WriteFile(prefix + "_error.svg", SimErrorPlot(title, est, truth)) ||
+      !WriteFile(prefix + "_stillness.svg", StillnessPlot(title, est, t, still))) {
+    return kExitFile;
+  }
+  return cli::kExitOk;
+}
 
-  if (!sim_path.empty()) {
-    std::vector<imupos::csv::TrajRow> truth;
-    if (!imupos::csv::ReadTrajCsv(sim_path, &truth, &err)) {
-      std::cerr << "imupos-eval: " << err << "\n";
-      return kExitFile;
-    }
-    const SimMetrics m = EvaluateSim(est, truth);
-    if (m.matched_rows == 0) {
-      std::cerr << "imupos-eval: no estimate row matches a truth time\n";
-      return kExitFile;
-    }
-    // An estimate that never became valid (never aligned) is a result, not a file error: its
-    // metrics are NaN (null in the JSON).
-    if (m.valid_rows == 0) std::fprintf(stderr, "imupos-eval: the estimate is never valid\n");
-    const char* axis = "xyz";
-    std::printf("  rows matched %zu, valid %zu\n", m.matched_rows, m.valid_rows);
-    std::printf("  final position error  x %+.4f  y %+.4f  z %+.4f  |e| %.4f m\n",
-                m.final_error_m.x(), m.final_error_m.y(), m.final_error_m.z(),
-                m.final_error_norm_m);
-    std::printf("  max |position error|  x %.4f  y %.4f  z %.4f m\n", m.max_abs_error_m.x(),
-                m.max_abs_error_m.y(), m.max_abs_error_m.z());
-    std::printf("  attitude error        final %.4f  max %.4f  RMS %.4f deg\n", m.final_angle_deg,
-                m.max_angle_deg, m.rms_angle_deg);
-    std::printf("  rotation error        final %.4f  max %.4f deg (since alignment)\n",
-                m.final_rotation_error_deg, m.max_rotation_error_deg);
-    std::printf("  stillness agreement   still %.1f %%  moving %.1f %%\n",
-                100.0 * m.still_agreement, 100.0 * m.moving_agreement);
-    std::printf("  axes moved (range > %.2f m):", kMovedAxisRange_m);
-    for (int a = 0; a < 3; ++a) {
-      std::printf(" %c %s (%.3f m)", axis[a], m.moved[a] ? "moved" : "still", m.truth_range_m[a]);
-    }
+void PrintBroad(const std::vector<GroundTruthRow>& gt, const BroadMetrics& m, JsonLine* j) {
+  std::printf("  ground truth rows %zu (%zu with NaN skipped), onsets %zu\n", gt.size(), m.nan_rows,
+              m.onsets.size());
+  std::printf("  displacement error after onset (yaw aligned per onset):\n");
+  std::printf("    horizon  n   mean      median    RMS       max (m)\n");
+  j->Add("mode", "broad").Add("onsets", static_cast<double>(m.onsets.size()));
+  for (const auto& h : m.horizons) {
+    std::printf("    %4.1f s  %-3zu %.4f    %.4f    %.4f    %.4f\n", h.horizon_s, h.count, h.mean_m,
+                h.median_m, h.rms_m, h.max_m);
+    char key[16];
+    std::snprintf(key, sizeof key, "h%g", h.horizon_s);
+    j->Add(std::string(key) + "_mean_m", h.mean_m)
+        .Add(std::string(key) + "_median_m", h.median_m)
+        .Add(std::string(key) + "_rms_m", h.rms_m);
+  }
+  for (const auto& o : m.onsets) {
+    std::printf("  ONSET %.3f", o.rest_end_s);
+    for (double e : o.error_m) std::printf(" %.6g", e);
     std::printf("\n");
-    j.Add("mode", "sim").Add("valid_rows", static_cast<double>(m.valid_rows));
-    for (int a = 0; a < 3; ++a) {
-      const std::string n(1, axis[a]);
-      j.Add("final_" + n + "_m", m.final_error_m[a]);
-    }
-    j.Add("final_norm_m", m.final_error_norm_m);
-    for (int a = 0; a < 3; ++a)
-      j.Add("max_" + std::string(1, axis[a]) + "_m", m.max_abs_error_m[a]);
-    for (int a = 0; a < 3; ++a) j.Add("moved_" + std::string(1, axis[a]), m.moved[a] ? 1.0 : 0.0);
-    j.Add("angle_final_deg", m.final_angle_deg)
-        .Add("angle_max_deg", m.max_angle_deg)
-        .Add("rotation_error_max_deg", m.max_rotation_error_deg)
-        .Add("rotation_error_final_deg", m.final_rotation_error_deg)
-        .Add("angle_rms_deg", m.rms_angle_deg)
-        .Add("still_agreement", m.still_agreement)
-        .Add("moving_agreement", m.moving_agreement);
-    if (!svg_prefix.empty()) {
-      std::vector<double> t;
-      std::vector<bool> still;
-      for (const auto& r : truth) {
-        t.push_back(r.t_s);
-        still.push_back(r.still);
-      }
-      if (!WriteFile(svg_prefix + "_trajectory.svg", TrajectoryPlot(title, est, truth)) ||
-          !WriteFile(svg_prefix + "_error.svg", SimErrorPlot(title, est, truth)) ||
-          !WriteFile(svg_prefix + "_stillness.svg", StillnessPlot(title, est, t, still))) {
-        return kExitFile;
-      }
-    }
-  } else if (!broad_path.empty()) {
-    std::vector<GroundTruthRow> gt;
-    if (!ReadBroadGroundTruth(broad_path, &gt, &err)) {
-      std::cerr << "imupos-eval: " << err << "\n";
-      return kExitFile;
-    }
-    const BroadMetrics m = EvaluateBroad(est, gt);
-    std::printf("  ground truth rows %zu (%zu with NaN skipped), onsets %zu\n", gt.size(),
-                m.nan_rows, m.onsets.size());
-    std::printf("  displacement error after onset (yaw aligned per onset):\n");
-    std::printf("    horizon  n   mean      median    RMS       max (m)\n");
-    j.Add("mode", "broad").Add("onsets", static_cast<double>(m.onsets.size()));
-    for (const auto& h : m.horizons) {
-      std::printf("    %4.1f s  %-3zu %.4f    %.4f    %.4f    %.4f\n", h.horizon_s, h.count,
-                  h.mean_m, h.median_m, h.rms_m, h.max_m);
-      char key[16];
-      std::snprintf(key, sizeof key, "h%g", h.horizon_s);
-      j.Add(std::string(key) + "_mean_m", h.mean_m)
-          .Add(std::string(key) + "_median_m", h.median_m)
-          .Add(std::string(key) + "_rms_m", h.rms_m);
-    }
-    for (const auto& o : m.onsets) {
-      std::printf("  ONSET %.3f", o.rest_end_s);
-      for (double e : o.error_m) std::printf(" %.6g", e);
-      std::printf("\n");
-    }
-    std::printf("  inclination error in motion: RMSE %.3f deg, max %.3f deg (%zu rows)\n",
-                m.inclination_rmse_deg, m.inclination_max_deg, m.inclination_rows);
-    j.Add("incl_rmse_deg", m.inclination_rmse_deg).Add("incl_max_deg", m.inclination_max_deg);
-    if (!svg_prefix.empty()) {
-      std::vector<double> t;
-      std::vector<bool> still;
-      for (const auto& g : gt) {
-        t.push_back(g.t_s);
-        still.push_back(!g.moving);
-      }
-      if (!WriteFile(svg_prefix + "_trajectory.svg", BroadTrajectoryPlot(title, est, gt, m)) ||
-          !WriteFile(svg_prefix + "_error.svg", BroadErrorPlot(title, est, gt, m)) ||
-          !WriteFile(svg_prefix + "_stillness.svg", StillnessPlot(title, est, t, still))) {
-        return kExitFile;
-      }
-    }
-  } else {
-    const LoopMetrics m = EvaluateLoop(est, loop_t[0], loop_t[1], loop_t[2], loop_t[3]);
-    std::printf("  rest 1 [%.2f, %.2f] s: %zu rows, mean (%.4f, %.4f, %.4f) m\n", loop_t[0],
-                loop_t[1], m.rows1, m.mean1_m.x(), m.mean1_m.y(), m.mean1_m.z());
-    std::printf("  rest 2 [%.2f, %.2f] s: %zu rows, mean (%.4f, %.4f, %.4f) m\n", loop_t[2],
-                loop_t[3], m.rows2, m.mean2_m.x(), m.mean2_m.y(), m.mean2_m.z());
-    std::printf("  loop closure error %.4f m (horizontal %.4f m)\n", m.distance_m, m.horizontal_m);
-    j.Add("mode", "loop").Add("loop_m", m.distance_m).Add("loop_horizontal_m", m.horizontal_m);
-    if (!svg_prefix.empty()) {
-      if (!WriteFile(svg_prefix + "_trajectory.svg", TrajectoryPlot(title, est, {})) ||
-          !WriteFile(svg_prefix + "_stillness.svg", StillnessPlot(title, est, {}, {}))) {
-        return kExitFile;
-      }
-    }
-    if (m.rows1 == 0 || m.rows2 == 0) {
-      std::cerr << "imupos-eval: a rest window holds no valid estimate row\n";
+  }
+  std::printf("  inclination error in motion: RMSE %.3f deg, max %.3f deg (%zu rows)\n",
+              m.inclination_rmse_deg, m.inclination_max_deg, m.inclination_rows);
+  j->Add("incl_rmse_deg", m.inclination_rmse_deg).Add("incl_max_deg", m.inclination_max_deg);
+}
+
+int RunBroad(const Args& args, const Estimate& est, const std::string& title, JsonLine* j) {
+  std::string err;
+  std::vector<GroundTruthRow> gt;
+  if (!ReadBroadGroundTruth(args.broad_path, &gt, &err)) {
+    std::cerr << "imupos-eval: " << err << "\n";
+    return kExitFile;
+  }
+  const BroadMetrics m = EvaluateBroad(est, gt);
+  PrintBroad(gt, m, j);
+  if (args.svg_prefix.empty()) return cli::kExitOk;
+  std::vector<double> t;
+  std::vector<bool> still;
+  for (const auto& g : gt) {
+    t.push_back(g.t_s);
+    still.push_back(!g.moving);
+  }
+  const std::string& prefix = args.svg_prefix;
+  if (!WriteFile(prefix + "_trajectory.svg", BroadTrajectoryPlot(title, est, gt, m)) ||
+      !WriteFile(prefix + "_error.svg", BroadErrorPlot(title, est, gt, m)) ||
+      !WriteFile(prefix + "_stillness.svg", StillnessPlot(title, est, t, still))) {
+    return kExitFile;
+  }
+  return cli::kExitOk;
+}
+
+int RunLoop(const Args& args, const Estimate& est, const std::string& title, JsonLine* j) {
+  const double* lt = args.loop_t;
+  const LoopMetrics m = EvaluateLoop(est, lt[0], lt[1], lt[2], lt[3]);
+  std::printf("  rest 1 [%.2f, %.2f] s: %zu rows, mean (%.4f, %.4f, %.4f) m\n", lt[0], lt[1],
+              m.rows1, m.mean1_m.x(), m.mean1_m.y(), m.mean1_m.z());
+  std::printf("  rest 2 [%.2f, %.2f] s: %zu rows, mean (%.4f, %.4f, %.4f) m\n", lt[2], lt[3],
+              m.rows2, m.mean2_m.x(), m.mean2_m.y(), m.mean2_m.z());
+  std::printf("  loop closure error %.4f m (horizontal %.4f m)\n", m.distance_m, m.horizontal_m);
+  j->Add("mode", "loop").Add("loop_m", m.distance_m).Add("loop_horizontal_m", m.horizontal_m);
+  if (!args.svg_prefix.empty()) {
+    if (!WriteFile(args.svg_prefix + "_trajectory.svg", TrajectoryPlot(title, est, {})) ||
+        !WriteFile(args.svg_prefix + "_stillness.svg", StillnessPlot(title, est, {}, {}))) {
       return kExitFile;
     }
   }
-  if (json) std::printf("RESULT %s\n", j.str().c_str());
-  return kExitOk;
+  if (m.rows1 == 0 || m.rows2 == 0) {
+    std::cerr << "imupos-eval: a rest window holds no valid estimate row\n";
+    return kExitFile;
+  }
+  return cli::kExitOk;
+}
+
+int Run(const Args& args) {
+  std::string err;
+  Estimate est;
+  if (!ReadEstimate(args.traj_path, &est, &err)) {
+    std::cerr << "imupos-eval: " << err << "\n";
+    return kExitFile;
+  }
+  const std::string title = args.label.empty() ? args.traj_path : args.label;
+  JsonLine j;
+  j.Add("label", args.label).Add("traj", args.traj_path);
+  std::printf("imupos-eval: %s (%zu rows)\n", args.traj_path.c_str(), est.size());
+  const int code = !args.sim_path.empty()     ? RunSim(args, est, title, &j)
+                   : !args.broad_path.empty() ? RunBroad(args, est, title, &j)
+                                              : RunLoop(args, est, title, &j);
+  if (code != cli::kExitOk) return code;
+  if (args.json) std::printf("RESULT %s\n", j.str().c_str());
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  return cli::RunProgram(
+      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &args); },
+      [&] { return Run(args); });
 }

@@ -1,20 +1,25 @@
 // imupos-naive: the naive strapdown baseline of the accuracy report (see imupos/eval/naive.hpp).
-// Reads IMU.csv, writes TRAJ.csv (the fixed columns plus valid = 1).
+// Reads IMU.csv, writes TRAJ.csv (the pose columns plus valid = 1).
 //
 // Exit codes: 0 done; 1 a file could not be read or written; 2 usage error.
 #include <cerrno>
-#include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "imupos/cli/program.hpp"
 #include "imupos/csv/csv.hpp"
 #include "imupos/eval/metrics.hpp"
 #include "imupos/eval/naive.hpp"
 
 namespace {
+
+namespace cli = imupos::cli;
+namespace csv = imupos::csv;
+namespace eval = imupos::eval;
+
+constexpr int kExitFile = cli::kExitFailure;
 
 constexpr const char* kUsage =
     "usage: imupos-naive --input IMU.csv --output TRAJ.csv [--align-s S]\n"
@@ -29,69 +34,80 @@ constexpr const char* kUsage =
     "  --reset-velocity-only       at those onsets only set the velocity to zero\n"
     "Exit codes: 0 ok, 1 file error, 2 usage error.\n";
 
-int Usage(const std::string& m) {
-  std::cerr << "imupos-naive: " << m << "\n\n" << kUsage;
-  return 2;
+const cli::Program kProgram{"imupos-naive", kUsage};
+
+struct Args {
+  std::string input, output, onsets_path;
+  eval::NaiveOptions options;
+};
+
+cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (cli::IsHelp(k)) {
+      return cli::Parsed::kHelp;
+    } else if (k == "--input" && has_value) {
+      a->input = argv[++i];
+    } else if (k == "--output" && has_value) {
+      a->output = argv[++i];
+    } else if (k == "--restart-at-onsets" && has_value) {
+      a->onsets_path = argv[++i];
+    } else if (k == "--reset-velocity-only") {
+      a->options.realign_at_restarts = false;
+    } else if (k == "--align-s" && has_value) {
+      char* end = nullptr;
+      errno = 0;
+      a->options.align_s = std::strtod(argv[++i], &end);
+      if (*end != '\0' || errno != 0 || !(a->options.align_s > 0.0 && a->options.align_s <= 60.0)) {
+        throw cli::UsageError("--align-s must be a number in (0, 60] s");
+      }
+    } else {
+      throw cli::UsageError("unknown argument or missing value: '" + k + "'");
+    }
+  }
+  if (a->input.empty() || a->output.empty()) {
+    throw cli::UsageError("--input and --output are required");
+  }
+  return cli::Parsed::kRun;
+}
+
+int Run(Args args) {
+  std::string err;
+  if (!args.onsets_path.empty()) {
+    std::vector<eval::GroundTruthRow> gt;
+    if (!eval::ReadBroadGroundTruth(args.onsets_path, &gt, &err)) {
+      std::cerr << "imupos-naive: " << err << "\n";
+      return kExitFile;
+    }
+    for (std::size_t k = 1; k < gt.size(); ++k) {
+      if (gt[k].moving && !gt[k - 1].moving) args.options.restart_times_s.push_back(gt[k].t_s);
+    }
+  }
+  std::vector<imupos::core::ImuSample> samples;
+  if (!csv::ReadImuCsv(args.input, &samples, &err)) {
+    std::cerr << "imupos-naive: " << err << "\n";
+    return kExitFile;
+  }
+  const std::vector<csv::TrajRow> rows = eval::NaiveStrapdown(samples, args.options);
+  // Every row valid: the baseline is aligned from its first sample on.
+  csv::TrajWriter out(csv::TrajColumns::kPoseValid);
+  const bool opened = out.Open(args.output);
+  for (const auto& r : rows) out.Write(r);
+  if (!opened || !out.Close()) {
+    std::cerr << "imupos-naive: " << args.output << ": cannot write\n";
+    return kExitFile;
+  }
+  std::cerr << "imupos-naive: " << rows.size() << " of " << samples.size() << " samples used, "
+            << args.options.restart_times_s.size() << " restarts\n";
+  return cli::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace imupos;
-  std::string input, output, onsets_path;
-  eval::NaiveOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--input" && has_value) {
-      input = argv[++i];
-    } else if (a == "--output" && has_value) {
-      output = argv[++i];
-    } else if (a == "--restart-at-onsets" && has_value) {
-      onsets_path = argv[++i];
-    } else if (a == "--reset-velocity-only") {
-      options.realign_at_restarts = false;
-    } else if (a == "--align-s" && has_value) {
-      char* end = nullptr;
-      errno = 0;
-      options.align_s = std::strtod(argv[++i], &end);
-      if (*end != '\0' || errno != 0 || !(options.align_s > 0.0 && options.align_s <= 60.0)) {
-        return Usage("--align-s must be a number in (0, 60] s");
-      }
-    } else {
-      return Usage("unknown argument or missing value: '" + a + "'");
-    }
-  }
-  if (input.empty() || output.empty()) return Usage("--input and --output are required");
-  std::string err;
-  if (!onsets_path.empty()) {
-    std::vector<eval::GroundTruthRow> gt;
-    if (!eval::ReadBroadGroundTruth(onsets_path, &gt, &err)) {
-      std::cerr << "imupos-naive: " << err << "\n";
-      return 1;
-    }
-    for (std::size_t k = 1; k < gt.size(); ++k) {
-      if (gt[k].moving && !gt[k - 1].moving) options.restart_times_s.push_back(gt[k].t_s);
-    }
-  }
-  std::vector<core::ImuSample> samples;
-  if (!csv::ReadImuCsv(input, &samples, &err)) {
-    std::cerr << "imupos-naive: " << err << "\n";
-    return 1;
-  }
-  const std::vector<csv::TrajRow> rows = eval::NaiveStrapdown(samples, options);
-  // Every row valid: the baseline is aligned from its first sample on.
-  csv::TrajWriter out(csv::TrajColumns::kPoseValid);
-  const bool opened = out.Open(output);
-  for (const auto& r : rows) out.Write(r);
-  if (!opened || !out.Close()) {
-    std::cerr << "imupos-naive: " << output << ": cannot write\n";
-    return 1;
-  }
-  std::cerr << "imupos-naive: " << rows.size() << " of " << samples.size() << " samples used, "
-            << options.restart_times_s.size() << " restarts\n";
-  return 0;
+  Args args;
+  return cli::RunProgram(
+      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &args); },
+      [&] { return Run(args); });
 }

@@ -2,10 +2,8 @@
 // truth (TRAJ.csv layout) for a named scenario and sensor model.
 //
 // Exit codes: 0 done, 1 an output file could not be written, 2 usage error.
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <iomanip>
@@ -15,82 +13,75 @@
 #include <string>
 
 #include "imupos/cli/parse.hpp"
+#include "imupos/cli/program.hpp"
 #include "imupos/core/conventions.hpp"
 #include "imupos/csv/csv.hpp"
 #include "imupos/sim/sim.hpp"
 
 namespace {
 
+namespace cli = imupos::cli;
+namespace sim = imupos::sim;
 using imupos::cli::ParseDouble;
 using imupos::cli::ParseInt64;
 using imupos::cli::ParseUint64;
+using imupos::cli::UsageError;
 
-constexpr int kExitOk = 0;
-constexpr int kExitIo = 1;
-constexpr int kExitUsage = 2;
+constexpr int kExitIo = cli::kExitFailure;
 
-void PrintUsage(std::ostream& os) {
-  os << "usage: imupos-sim --scenario NAME --sensor stim300|bmi|ideal --seed N\n"
-        "                  --imu OUT_IMU.csv --truth OUT_TRUTH.csv\n"
-        "                  [--rate HZ] [--t0-ns NS] [--roll-deg DEG] [--pitch-deg DEG]\n"
-        "                  [--gravity M_S2] [--errors all|white-noise]\n"
-        "       imupos-sim --list | --help\n"
-        "\n"
-        "Simulates an IMU moved along a named scenario and writes two CSV files at the same\n"
-        "sample times:\n"
-        "  --imu    t_s,ax,ay,az,gx,gy,gz (s, specific force m/s^2, rad/s; body frame), the\n"
-        "           replay input\n"
-        "  --truth  t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still: exact truth in\n"
-        "           the nav frame (x forward, y left, z up; origin at the start position),\n"
-        "           still = 1 in rest segments\n"
-        "Options:\n"
-        "  --scenario NAME   see --list\n"
-        "  --sensor NAME     stim300 (tactical), bmi (consumer MEMS), ideal (no errors)\n"
-        "  --seed N          unsigned 64-bit seed; the same seed gives bit-identical files\n"
-        "  --rate HZ         output rate (default: the sensor's, 1000 Hz)\n"
-        "  --t0-ns NS        timestamp of the first sample in ns (default 0)\n"
-        "  --roll-deg DEG    start roll (default 0), within +-85\n"
-        "  --pitch-deg DEG   start pitch (default 0), within +-85\n"
-        "  --gravity M_S2    magnitude of gravity (default 9.80665)\n"
-        "  --errors WHICH    all (default): every error of the sensor model; white-noise: its\n"
-        "                    white noise, quantisation and range only (the noise floor)\n"
-        "  --list            print the scenarios and exit\n"
-        "  --help            print this text and exit\n"
-        "Exit codes: 0 done, 1 cannot write an output file, 2 usage error.\n";
-}
+constexpr const char* kUsage =
+    "usage: imupos-sim --scenario NAME --sensor stim300|bmi|ideal --seed N\n"
+    "                  --imu OUT_IMU.csv --truth OUT_TRUTH.csv\n"
+    "                  [--rate HZ] [--t0-ns NS] [--roll-deg DEG] [--pitch-deg DEG]\n"
+    "                  [--gravity M_S2] [--errors all|white-noise]\n"
+    "       imupos-sim --list | --help\n"
+    "\n"
+    "Simulates an IMU moved along a named scenario and writes two CSV files at the same\n"
+    "sample times:\n"
+    "  --imu    t_s,ax,ay,az,gx,gy,gz (s, specific force m/s^2, rad/s; body frame), the\n"
+    "           replay input\n"
+    "  --truth  t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,qw,qx,qy,qz,still: exact truth in\n"
+    "           the nav frame (x forward, y left, z up; origin at the start position),\n"
+    "           still = 1 in rest segments\n"
+    "Options:\n"
+    "  --scenario NAME   see --list\n"
+    "  --sensor NAME     stim300 (tactical), bmi (consumer MEMS), ideal (no errors)\n"
+    "  --seed N          unsigned 64-bit seed; the same seed gives bit-identical files\n"
+    "  --rate HZ         output rate (default: the sensor's, 1000 Hz)\n"
+    "  --t0-ns NS        timestamp of the first sample in ns (default 0)\n"
+    "  --roll-deg DEG    start roll (default 0), within +-85\n"
+    "  --pitch-deg DEG   start pitch (default 0), within +-85\n"
+    "  --gravity M_S2    magnitude of gravity (default 9.80665)\n"
+    "  --errors WHICH    all (default): every error of the sensor model; white-noise: its\n"
+    "                    white noise, quantisation and range only (the noise floor)\n"
+    "  --list            print the scenarios and exit\n"
+    "  --help            print this text and exit\n"
+    "Exit codes: 0 done, 1 cannot write an output file, 2 usage error.\n";
 
-int UsageError(const std::string& message) {
-  std::cerr << "imupos-sim: " << message << "\n(imupos-sim --help for usage)\n";
-  return kExitUsage;
-}
+const cli::Program kProgram{"imupos-sim", kUsage};
 
-void PrintScenarios(std::ostream& os) {
-  const imupos::sim::ScenarioOptions options;
-  for (const auto& name : imupos::sim::ScenarioNames()) {
-    const double duration_s = imupos::sim::MakeScenario(name, options).duration_s();
-    os << std::left << std::setw(20) << name << " " << std::right << std::setw(4) << duration_s
-       << " s  " << imupos::sim::ScenarioDescription(name, options) << "\n";
-  }
-}
+struct Options {
+  bool list = false;
+  std::string scenario;
+  std::optional<sim::SensorModel> model;
+  std::uint64_t seed = 0;
+  sim::SimulatorOptions sim_options;
+  sim::ScenarioOptions scenario_options;
+  std::string imu_path, truth_path;
+};
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  namespace sim = imupos::sim;
+// The command line as option -> value (--name value or --name=value, each at most once), and
+// whether --list was given.
+cli::Parsed ReadArgs(int argc, char** argv, std::map<std::string, std::string>* args, bool* list) {
   // Options taking a value; --list and --help take none.
   static const char* const kValued[] = {"--scenario",  "--sensor",  "--seed",  "--imu",
                                         "--truth",     "--rate",    "--t0-ns", "--roll-deg",
                                         "--pitch-deg", "--gravity", "--errors"};
-  std::map<std::string, std::string> args;
-  bool list = false;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      PrintUsage(std::cout);
-      return kExitOk;
-    }
+    if (cli::IsHelp(arg)) return cli::Parsed::kHelp;
     if (arg == "--list") {
-      list = true;
+      *list = true;
       continue;
     }
     std::optional<std::string> value;
@@ -101,102 +92,126 @@ int main(int argc, char** argv) {
     }
     bool known = false;
     for (const char* k : kValued) known = known || arg == k;
-    if (!known) return UsageError("unknown argument '" + arg + "'");
+    if (!known) throw UsageError("unknown argument '" + arg + "'");
     if (!value) {
-      if (i + 1 >= argc) return UsageError(arg + " needs a value");
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
       value = argv[++i];
     }
-    if (args.count(arg)) return UsageError(arg + " given twice");
-    args[arg] = *value;
+    if (args->count(arg)) throw UsageError(arg + " given twice");
+    (*args)[arg] = *value;
   }
-  if (list) {
-    PrintScenarios(std::cout);
-    return kExitOk;
-  }
+  return cli::Parsed::kRun;
+}
 
+// Scenario, sensor model and seed, each checked; throws UsageError.
+void ParseWhat(std::map<std::string, std::string>& args, Options* o) {
+  o->scenario = args["--scenario"];
+  if (!sim::IsScenario(o->scenario)) {
+    std::string known;
+    for (const auto& n : sim::ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
+    throw UsageError("--scenario " + o->scenario + ": unknown (known: " + known + ")");
+  }
+  o->model = sim::SensorByName(args["--sensor"]);
+  if (!o->model) throw UsageError("--sensor " + args["--sensor"] + ": use stim300, bmi or ideal");
+  if (args.count("--errors")) {
+    if (args["--errors"] == "white-noise") {
+      o->model = sim::WhiteNoiseOnly(*o->model);
+    } else if (args["--errors"] != "all") {
+      throw UsageError("--errors " + args["--errors"] + ": use all or white-noise");
+    }
+  }
+  if (!ParseUint64(args["--seed"], &o->seed)) {
+    throw UsageError("--seed " + args["--seed"] + ": must be an unsigned 64-bit integer");
+  }
+}
+
+// Rate, start time, start attitude and gravity, where given; throws UsageError.
+void ParseHow(std::map<std::string, std::string>& args, Options* o) {
+  sim::SimulatorOptions& so = o->sim_options;
+  if (args.count("--rate") &&
+      (!ParseDouble(args["--rate"], &so.rate_hz) || !(so.rate_hz > 0.0) || so.rate_hz > 1e6)) {
+    throw UsageError("--rate " + args["--rate"] + ": must be a number in (0, 1e6] (Hz)");
+  }
+  if (args.count("--t0-ns") && !ParseInt64(args["--t0-ns"], &so.t0_ns)) {
+    throw UsageError("--t0-ns " + args["--t0-ns"] + ": must be an integer (ns)");
+  }
+  sim::ScenarioOptions& sc = o->scenario_options;
+  for (const auto& [key, target] :
+       {std::pair<const char*, double*>{"--roll-deg", &sc.roll_rad},
+        std::pair<const char*, double*>{"--pitch-deg", &sc.pitch_rad}}) {
+    if (!args.count(key)) continue;
+    double deg = 0.0;
+    if (!ParseDouble(args[key], &deg) || std::fabs(deg) > 85.0) {
+      throw UsageError(std::string(key) + " " + args[key] + ": must be within +-85 (deg)");
+    }
+    *target = deg * sim::kRadPerDeg;
+  }
+  if (args.count("--gravity") &&
+      (!ParseDouble(args["--gravity"], &sc.gravity_m_s2) || !(sc.gravity_m_s2 > 0.0))) {
+    throw UsageError("--gravity " + args["--gravity"] + ": must be a positive number (m/s^2)");
+  }
+}
+
+cli::Parsed ParseArgs(int argc, char** argv, Options* o) {
+  std::map<std::string, std::string> args;
+  if (ReadArgs(argc, argv, &args, &o->list) == cli::Parsed::kHelp) return cli::Parsed::kHelp;
+  if (o->list) return cli::Parsed::kRun;
   std::string missing;
   for (const char* required : {"--scenario", "--sensor", "--seed", "--imu", "--truth"}) {
     if (!args.count(required)) missing += (missing.empty() ? "" : ", ") + std::string(required);
   }
-  if (!missing.empty()) return UsageError("missing " + missing);
+  if (!missing.empty()) throw UsageError("missing " + missing);
+  ParseWhat(args, o);
+  ParseHow(args, o);
+  o->imu_path = args["--imu"];
+  o->truth_path = args["--truth"];
+  return cli::Parsed::kRun;
+}
 
-  const std::string scenario = args["--scenario"];
-  if (!sim::IsScenario(scenario)) {
-    std::string known;
-    for (const auto& n : sim::ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
-    return UsageError("--scenario " + scenario + ": unknown (known: " + known + ")");
+void PrintScenarios(std::ostream& os) {
+  const sim::ScenarioOptions options;
+  for (const auto& name : sim::ScenarioNames()) {
+    const double duration_s = sim::MakeScenario(name, options).duration_s();
+    os << std::left << std::setw(20) << name << " " << std::right << std::setw(4) << duration_s
+       << " s  " << sim::ScenarioDescription(name, options) << "\n";
   }
-  std::optional<sim::SensorModel> model = sim::SensorByName(args["--sensor"]);
-  if (!model) return UsageError("--sensor " + args["--sensor"] + ": use stim300, bmi or ideal");
-  if (args.count("--errors")) {
-    if (args["--errors"] == "white-noise") {
-      model = sim::WhiteNoiseOnly(*model);
-    } else if (args["--errors"] != "all") {
-      return UsageError("--errors " + args["--errors"] + ": use all or white-noise");
-    }
-  }
-  std::uint64_t seed = 0;
-  if (!ParseUint64(args["--seed"], &seed)) {
-    return UsageError("--seed " + args["--seed"] + ": must be an unsigned 64-bit integer");
-  }
-  sim::SimulatorOptions sim_options;
-  sim::ScenarioOptions scenario_options;
-  if (args.count("--rate") && (!ParseDouble(args["--rate"], &sim_options.rate_hz) ||
-                               !(sim_options.rate_hz > 0.0) || sim_options.rate_hz > 1e6)) {
-    return UsageError("--rate " + args["--rate"] + ": must be a number in (0, 1e6] (Hz)");
-  }
-  if (args.count("--t0-ns") && !ParseInt64(args["--t0-ns"], &sim_options.t0_ns)) {
-    return UsageError("--t0-ns " + args["--t0-ns"] + ": must be an integer (ns)");
-  }
-  for (const auto& [key, target] :
-       {std::pair<const char*, double*>{"--roll-deg", &scenario_options.roll_rad},
-        std::pair<const char*, double*>{"--pitch-deg", &scenario_options.pitch_rad}}) {
-    if (!args.count(key)) continue;
-    double deg = 0.0;
-    if (!ParseDouble(args[key], &deg) || std::fabs(deg) > 85.0) {
-      return UsageError(std::string(key) + " " + args[key] + ": must be within +-85 (deg)");
-    }
-    *target = deg * sim::kRadPerDeg;
-  }
-  if (args.count("--gravity") && (!ParseDouble(args["--gravity"], &scenario_options.gravity_m_s2) ||
-                                  !(scenario_options.gravity_m_s2 > 0.0))) {
-    return UsageError("--gravity " + args["--gravity"] + ": must be a positive number (m/s^2)");
-  }
+}
 
-  std::optional<sim::ImuSimulator> simulator;
-  try {
-    simulator.emplace(sim::MakeScenario(scenario, scenario_options), *model, seed, sim_options);
-  } catch (const std::exception& e) {
-    return UsageError(e.what());
-  }
-
-  const std::string imu_path = args["--imu"];
-  const std::string truth_path = args["--truth"];
-  std::ofstream imu(imu_path);
-  if (!imu) {
-    std::cerr << "imupos-sim: " << imu_path << ": cannot open for writing\n";
-    return kExitIo;
-  }
-  imupos::csv::TrajWriter truth(imupos::csv::TrajColumns::kPose);
-  if (!truth.Open(truth_path)) {
-    std::cerr << "imupos-sim: " << truth_path << ": cannot open for writing\n";
-    return kExitIo;
-  }
-
-  // The effective configuration, first.
-  const sim::SensorErrors& err = simulator->errors();
-  std::cout << std::setprecision(6) << "imupos-sim: scenario " << scenario << " ("
-            << simulator->trajectory().duration_s()
-            << " s: " << sim::ScenarioDescription(scenario, scenario_options) << ")\n"
-            << "  sensor " << model->name << " (" << model->source << ")\n"
-            << "  rate " << simulator->rate_hz() << " Hz, " << simulator->sample_count()
-            << " samples, t0 " << simulator->t0_ns() << " ns, seed " << seed << "\n"
-            << "  start roll " << scenario_options.roll_rad / sim::kRadPerDeg << " deg, pitch "
-            << scenario_options.pitch_rad / sim::kRadPerDeg << " deg, g "
-            << scenario_options.gravity_m_s2 << " m/s^2\n"
+// The effective configuration, printed before the files are written.
+void PrintConfiguration(const Options& o, const sim::ImuSimulator& simulator) {
+  const sim::SensorErrors& err = simulator.errors();
+  const sim::ScenarioOptions& sc = o.scenario_options;
+  std::cout << std::setprecision(6) << "imupos-sim: scenario " << o.scenario << " ("
+            << simulator.trajectory().duration_s()
+            << " s: " << sim::ScenarioDescription(o.scenario, sc) << ")\n"
+            << "  sensor " << o.model->name << " (" << o.model->source << ")\n"
+            << "  rate " << simulator.rate_hz() << " Hz, " << simulator.sample_count()
+            << " samples, t0 " << simulator.t0_ns() << " ns, seed " << o.seed << "\n"
+            << "  start roll " << sc.roll_rad / sim::kRadPerDeg << " deg, pitch "
+            << sc.pitch_rad / sim::kRadPerDeg << " deg, g " << sc.gravity_m_s2 << " m/s^2\n"
             << "  drawn turn-on bias: gyro [" << err.gyro_turn_on_bias_rad_s.transpose()
             << "] rad/s, accel [" << err.accel_turn_on_bias_m_s2.transpose() << "] m/s^2\n";
+}
 
+int Run(const Options& o) {
+  if (o.list) {
+    PrintScenarios(std::cout);
+    return cli::kExitOk;
+  }
+  std::optional<sim::ImuSimulator> simulator;
+  try {
+    simulator.emplace(sim::MakeScenario(o.scenario, o.scenario_options), *o.model, o.seed,
+                      o.sim_options);
+  } catch (const std::exception& e) {
+    throw UsageError(e.what());
+  }
+  std::ofstream imu(o.imu_path);
+  if (!imu) throw cli::Failure(kExitIo, o.imu_path + ": cannot open for writing");
+  imupos::csv::TrajWriter truth(imupos::csv::TrajColumns::kPose);
+  if (!truth.Open(o.truth_path)) {
+    throw cli::Failure(kExitIo, o.truth_path + ": cannot open for writing");
+  }
+  PrintConfiguration(o, *simulator);
   imupos::csv::WriteImuCsvHeader(imu);
   imupos::core::ImuSample sample;
   sim::TruthState state;
@@ -206,15 +221,18 @@ int main(int argc, char** argv) {
   }
   imu.close();
   const bool truth_written = truth.Close();
-  if (!imu) {
-    std::cerr << "imupos-sim: " << imu_path << ": write failed\n";
-    return kExitIo;
-  }
-  if (!truth_written) {
-    std::cerr << "imupos-sim: " << truth_path << ": write failed\n";
-    return kExitIo;
-  }
-  std::cout << "  wrote " << simulator->sample_count() << " rows to " << imu_path << " and "
-            << truth_path << "\n";
-  return kExitOk;
+  if (!imu) throw cli::Failure(kExitIo, o.imu_path + ": write failed");
+  if (!truth_written) throw cli::Failure(kExitIo, o.truth_path + ": write failed");
+  std::cout << "  wrote " << simulator->sample_count() << " rows to " << o.imu_path << " and "
+            << o.truth_path << "\n";
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  return cli::RunProgram(
+      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &options); },
+      [&] { return Run(options); });
 }
