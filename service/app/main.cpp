@@ -14,6 +14,7 @@
 #include <string>
 
 #include "imupos/cli/parse.hpp"
+#include "imupos/cli/program.hpp"
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/dds/log.hpp"
@@ -21,6 +22,10 @@
 #include "imupos/dds/service.hpp"
 
 namespace {
+
+namespace cfg = imupos::config;
+namespace cli = imupos::cli;
+namespace idds = imupos::dds;
 
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
@@ -39,6 +44,9 @@ constexpr const char* kUsage =
     "exit codes: 0 clean stop on SIGINT/SIGTERM, 1 internal error, 2 bad command line or\n"
     "configuration, 3 DDS set-up failed\n";
 
+// Runs until SIGINT or SIGTERM: the stop flag is set from the start.
+const cli::Program kProgram{"imupos-service", kUsage, true};
+
 struct Args {
   std::string config_file;
   bool domain_given = false;
@@ -48,66 +56,42 @@ struct Args {
   bool print_config = false;
 };
 
-// Returns false (after printing why) on a bad command line.
-bool ParseArgs(int argc, char** argv, Args* args, bool* help) {
+// Throws cli::UsageError on a bad command line.
+cli::Parsed ParseArgs(int argc, char** argv, Args* args) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "imupos-service: %s needs a value\n%s", name, kUsage);
-        return nullptr;
-      }
+      if (i + 1 >= argc) throw cli::UsageError(std::string(name) + " needs a value");
       return argv[++i];
     };
-    if (arg == "--help" || arg == "-h") {
-      *help = true;
-      return true;
+    if (cli::IsHelp(arg)) {
+      return cli::Parsed::kHelp;
     } else if (arg == "--config") {
-      const char* v = value("--config");
-      if (v == nullptr) return false;
-      args->config_file = v;
+      args->config_file = value("--config");
     } else if (arg == "--domain") {
-      const char* v = value("--domain");
-      if (v == nullptr) return false;
+      const std::string v = value("--domain");
       long id = 0;
-      if (!imupos::cli::ParseDomainId(v, &id)) {
-        std::fprintf(stderr, "imupos-service: --domain = %s: must be %s\n", v,
-                     imupos::cli::DomainIdRule().c_str());
-        return false;
+      if (!cli::ParseDomainId(v, &id)) {
+        throw cli::UsageError("--domain = " + v + ": must be " + cli::DomainIdRule());
       }
       args->domain_given = true;
       args->domain_id = static_cast<int>(id);
     } else if (arg == "--dds-profile") {
-      const char* v = value("--dds-profile");
-      if (v == nullptr) return false;
-      args->dds_profile = v;
+      args->dds_profile = value("--dds-profile");
     } else if (arg == "--service-id") {
-      const char* v = value("--service-id");
-      if (v == nullptr) return false;
-      args->service_id = v;
+      args->service_id = value("--service-id");
     } else if (arg == "--print-config") {
       args->print_config = true;
     } else {
-      std::fprintf(stderr, "imupos-service: unknown argument %s\n%s", arg.c_str(), kUsage);
-      return false;
+      throw cli::UsageError("unknown argument " + arg);
     }
   }
-  return true;
+  return cli::Parsed::kRun;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  namespace idds = imupos::dds;
-  namespace cfg = imupos::config;
-  Args args;
-  bool help = false;
-  if (!ParseArgs(argc, argv, &args, &help)) return kExitConfig;
-  if (help) {
-    std::fputs(kUsage, stdout);
-    return kExitOk;
-  }
-
+// The configuration file (or the defaults) with the command line's overrides, and the log level
+// it sets; false after saying why when it is not valid.
+bool LoadConfiguration(const Args& args, cfg::Config* config) {
   cfg::LoadResult loaded;
   if (args.config_file.empty()) {
     loaded = cfg::LoadString("");
@@ -118,49 +102,35 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "imupos-service: configuration %s is not valid:\n%s",
                  args.config_file.empty() ? "(defaults)" : args.config_file.c_str(),
                  cfg::DescribeErrors(loaded).c_str());
-    return kExitConfig;
+    return false;
   }
-  cfg::Config config = loaded.config;
-  if (args.domain_given) config.service.domain_id = args.domain_id;
-  if (!args.dds_profile.empty()) config.service.dds_profile = args.dds_profile;
-  if (config.service.qos_profile_file.empty()) {
-    config.service.qos_profile_file = idds::DefaultQosFile();
+  *config = loaded.config;
+  if (args.domain_given) config->service.domain_id = args.domain_id;
+  if (!args.dds_profile.empty()) config->service.dds_profile = args.dds_profile;
+  if (config->service.qos_profile_file.empty()) {
+    config->service.qos_profile_file = idds::DefaultQosFile();
   }
-  const auto level = idds::ParseLogLevel(config.service.log_level);
+  const auto level = idds::ParseLogLevel(config->service.log_level);
   if (!level) {
     std::fprintf(stderr,
                  "imupos-service: service.log_level = %s: must be error | warn | info | "
                  "debug\n",
-                 config.service.log_level.c_str());
-    return kExitConfig;
+                 config->service.log_level.c_str());
+    return false;
   }
   idds::SetLogLevel(*level);
   idds::RouteFastDdsLogToStderr(*level);
+  return true;
+}
 
-  const std::string effective = cfg::ToYaml(config);
-  if (args.print_config) {
-    std::fputs(effective.c_str(), stdout);
-    return kExitOk;
-  }
-  std::fprintf(stderr, "imupos-service: effective configuration (%s):\n%s",
-               args.config_file.empty() ? "defaults" : args.config_file.c_str(), effective.c_str());
-
-  try {
-    idds::LoadQosProfiles(config.service.qos_profile_file);
-  } catch (const idds::DdsError& e) {
-    std::fprintf(stderr, "imupos-service: service.qos_profile_file = %s: %s\n",
-                 config.service.qos_profile_file.c_str(), e.what());
-    return kExitConfig;
-  }
-
-  imupos::cli::InstallStopHandlers();
-
+// Starts the service and runs it until the stop flag is set; errors go to the service log.
+int Serve(const cfg::Config& config, const std::string& service_id) {
   try {
     idds::ServiceOptions options;
-    options.service_id = args.service_id;
+    options.service_id = service_id;
     idds::Service service(config, options);
     service.Start();
-    while (!imupos::cli::StopRequested()) {
+    while (!cli::StopRequested()) {
       const timespec period{0, 20'000'000};  // 20 ms: how soon a signal is acted on
       nanosleep(&period, nullptr);
     }
@@ -178,4 +148,33 @@ int main(int argc, char** argv) {
   }
   idds::Log(idds::LogLevel::kInfo, "stopped cleanly");
   return kExitOk;
+}
+
+int Run(const Args& args) {
+  cfg::Config config;
+  if (!LoadConfiguration(args, &config)) return kExitConfig;
+  const std::string effective = cfg::ToYaml(config);
+  if (args.print_config) {
+    std::fputs(effective.c_str(), stdout);
+    return kExitOk;
+  }
+  std::fprintf(stderr, "imupos-service: effective configuration (%s):\n%s",
+               args.config_file.empty() ? "defaults" : args.config_file.c_str(), effective.c_str());
+  try {
+    idds::LoadQosProfiles(config.service.qos_profile_file);
+  } catch (const idds::DdsError& e) {
+    std::fprintf(stderr, "imupos-service: service.qos_profile_file = %s: %s\n",
+                 config.service.qos_profile_file.c_str(), e.what());
+    return kExitConfig;
+  }
+  return Serve(config, args.service_id);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  return cli::RunProgram(
+      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &args); },
+      [&] { return Run(args); });
 }
