@@ -182,9 +182,4 @@ int Run(const Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Args args;
-  return cli::RunProgram(
-      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &args); },
-      [&] { return Run(args); });
-}
+int main(int argc, char** argv) { return cli::RunProgram(kProgram, argc, argv, ParseArgs, Run); }

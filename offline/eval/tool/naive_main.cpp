@@ -19,8 +19,6 @@ namespace cli = imupos::cli;
 namespace csv = imupos::csv;
 namespace eval = imupos::eval;
 
-constexpr int kExitFile = cli::kExitFailure;
-
 constexpr const char* kUsage =
     "usage: imupos-naive --input IMU.csv --output TRAJ.csv [--align-s S]\n"
     "                    [--restart-at-onsets GT.csv [--reset-velocity-only]]\n"
@@ -33,6 +31,8 @@ constexpr const char* kUsage =
     "                              and gyro bias from the S s before the onset (heading kept)\n"
     "  --reset-velocity-only       at those onsets only set the velocity to zero\n"
     "Exit codes: 0 ok, 1 file error, 2 usage error.\n";
+
+constexpr int kExitFile = cli::kExitFailure;
 
 const cli::Program kProgram{"imupos-naive", kUsage};
 
@@ -72,7 +72,8 @@ cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
   return cli::Parsed::kRun;
 }
 
-int Run(Args args) {
+int Run(const Args& args) {
+  eval::NaiveOptions options = args.options;
   std::string err;
   if (!args.onsets_path.empty()) {
     std::vector<eval::GroundTruthRow> gt;
@@ -81,7 +82,7 @@ int Run(Args args) {
       return kExitFile;
     }
     for (std::size_t k = 1; k < gt.size(); ++k) {
-      if (gt[k].moving && !gt[k - 1].moving) args.options.restart_times_s.push_back(gt[k].t_s);
+      if (gt[k].moving && !gt[k - 1].moving) options.restart_times_s.push_back(gt[k].t_s);
     }
   }
   std::vector<imupos::core::ImuSample> samples;
@@ -89,7 +90,7 @@ int Run(Args args) {
     std::cerr << "imupos-naive: " << err << "\n";
     return kExitFile;
   }
-  const std::vector<csv::TrajRow> rows = eval::NaiveStrapdown(samples, args.options);
+  const std::vector<csv::TrajRow> rows = eval::NaiveStrapdown(samples, options);
   // Every row valid: the baseline is aligned from its first sample on.
   csv::TrajWriter out(csv::TrajColumns::kPoseValid);
   const bool opened = out.Open(args.output);
@@ -99,15 +100,10 @@ int Run(Args args) {
     return kExitFile;
   }
   std::cerr << "imupos-naive: " << rows.size() << " of " << samples.size() << " samples used, "
-            << args.options.restart_times_s.size() << " restarts\n";
+            << options.restart_times_s.size() << " restarts\n";
   return cli::kExitOk;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Args args;
-  return cli::RunProgram(
-      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &args); },
-      [&] { return Run(args); });
-}
+int main(int argc, char** argv) { return cli::RunProgram(kProgram, argc, argv, ParseArgs, Run); }

@@ -22,12 +22,6 @@ namespace {
 
 namespace cli = imupos::cli;
 namespace sim = imupos::sim;
-using imupos::cli::ParseDouble;
-using imupos::cli::ParseInt64;
-using imupos::cli::ParseUint64;
-using imupos::cli::UsageError;
-
-constexpr int kExitIo = cli::kExitFailure;
 
 constexpr const char* kUsage =
     "usage: imupos-sim --scenario NAME --sensor stim300|bmi|ideal --seed N\n"
@@ -57,6 +51,8 @@ constexpr const char* kUsage =
     "  --list            print the scenarios and exit\n"
     "  --help            print this text and exit\n"
     "Exit codes: 0 done, 1 cannot write an output file, 2 usage error.\n";
+
+constexpr int kExitIo = cli::kExitFailure;
 
 const cli::Program kProgram{"imupos-sim", kUsage};
 
@@ -92,12 +88,12 @@ cli::Parsed ReadArgs(int argc, char** argv, std::map<std::string, std::string>* 
     }
     bool known = false;
     for (const char* k : kValued) known = known || arg == k;
-    if (!known) throw UsageError("unknown argument '" + arg + "'");
+    if (!known) throw cli::UsageError("unknown argument '" + arg + "'");
     if (!value) {
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      if (i + 1 >= argc) throw cli::UsageError(arg + " needs a value");
       value = argv[++i];
     }
-    if (args->count(arg)) throw UsageError(arg + " given twice");
+    if (args->count(arg)) throw cli::UsageError(arg + " given twice");
     (*args)[arg] = *value;
   }
   return cli::Parsed::kRun;
@@ -109,19 +105,20 @@ void ParseWhat(std::map<std::string, std::string>& args, Options* o) {
   if (!sim::IsScenario(o->scenario)) {
     std::string known;
     for (const auto& n : sim::ScenarioNames()) known += (known.empty() ? "" : ", ") + n;
-    throw UsageError("--scenario " + o->scenario + ": unknown (known: " + known + ")");
+    throw cli::UsageError("--scenario " + o->scenario + ": unknown (known: " + known + ")");
   }
   o->model = sim::SensorByName(args["--sensor"]);
-  if (!o->model) throw UsageError("--sensor " + args["--sensor"] + ": use stim300, bmi or ideal");
+  if (!o->model)
+    throw cli::UsageError("--sensor " + args["--sensor"] + ": use stim300, bmi or ideal");
   if (args.count("--errors")) {
     if (args["--errors"] == "white-noise") {
       o->model = sim::WhiteNoiseOnly(*o->model);
     } else if (args["--errors"] != "all") {
-      throw UsageError("--errors " + args["--errors"] + ": use all or white-noise");
+      throw cli::UsageError("--errors " + args["--errors"] + ": use all or white-noise");
     }
   }
-  if (!ParseUint64(args["--seed"], &o->seed)) {
-    throw UsageError("--seed " + args["--seed"] + ": must be an unsigned 64-bit integer");
+  if (!cli::ParseUint64(args["--seed"], &o->seed)) {
+    throw cli::UsageError("--seed " + args["--seed"] + ": must be an unsigned 64-bit integer");
   }
 }
 
@@ -129,11 +126,11 @@ void ParseWhat(std::map<std::string, std::string>& args, Options* o) {
 void ParseHow(std::map<std::string, std::string>& args, Options* o) {
   sim::SimulatorOptions& so = o->sim_options;
   if (args.count("--rate") &&
-      (!ParseDouble(args["--rate"], &so.rate_hz) || !(so.rate_hz > 0.0) || so.rate_hz > 1e6)) {
-    throw UsageError("--rate " + args["--rate"] + ": must be a number in (0, 1e6] (Hz)");
+      (!cli::ParseDouble(args["--rate"], &so.rate_hz) || !(so.rate_hz > 0.0) || so.rate_hz > 1e6)) {
+    throw cli::UsageError("--rate " + args["--rate"] + ": must be a number in (0, 1e6] (Hz)");
   }
-  if (args.count("--t0-ns") && !ParseInt64(args["--t0-ns"], &so.t0_ns)) {
-    throw UsageError("--t0-ns " + args["--t0-ns"] + ": must be an integer (ns)");
+  if (args.count("--t0-ns") && !cli::ParseInt64(args["--t0-ns"], &so.t0_ns)) {
+    throw cli::UsageError("--t0-ns " + args["--t0-ns"] + ": must be an integer (ns)");
   }
   sim::ScenarioOptions& sc = o->scenario_options;
   for (const auto& [key, target] :
@@ -141,14 +138,14 @@ void ParseHow(std::map<std::string, std::string>& args, Options* o) {
         std::pair<const char*, double*>{"--pitch-deg", &sc.pitch_rad}}) {
     if (!args.count(key)) continue;
     double deg = 0.0;
-    if (!ParseDouble(args[key], &deg) || std::fabs(deg) > 85.0) {
-      throw UsageError(std::string(key) + " " + args[key] + ": must be within +-85 (deg)");
+    if (!cli::ParseDouble(args[key], &deg) || std::fabs(deg) > 85.0) {
+      throw cli::UsageError(std::string(key) + " " + args[key] + ": must be within +-85 (deg)");
     }
     *target = deg * sim::kRadPerDeg;
   }
   if (args.count("--gravity") &&
-      (!ParseDouble(args["--gravity"], &sc.gravity_m_s2) || !(sc.gravity_m_s2 > 0.0))) {
-    throw UsageError("--gravity " + args["--gravity"] + ": must be a positive number (m/s^2)");
+      (!cli::ParseDouble(args["--gravity"], &sc.gravity_m_s2) || !(sc.gravity_m_s2 > 0.0))) {
+    throw cli::UsageError("--gravity " + args["--gravity"] + ": must be a positive number (m/s^2)");
   }
 }
 
@@ -160,7 +157,7 @@ cli::Parsed ParseArgs(int argc, char** argv, Options* o) {
   for (const char* required : {"--scenario", "--sensor", "--seed", "--imu", "--truth"}) {
     if (!args.count(required)) missing += (missing.empty() ? "" : ", ") + std::string(required);
   }
-  if (!missing.empty()) throw UsageError("missing " + missing);
+  if (!missing.empty()) throw cli::UsageError("missing " + missing);
   ParseWhat(args, o);
   ParseHow(args, o);
   o->imu_path = args["--imu"];
@@ -203,7 +200,7 @@ int Run(const Options& o) {
     simulator.emplace(sim::MakeScenario(o.scenario, o.scenario_options), *o.model, o.seed,
                       o.sim_options);
   } catch (const std::exception& e) {
-    throw UsageError(e.what());
+    throw cli::UsageError(e.what());
   }
   std::ofstream imu(o.imu_path);
   if (!imu) throw cli::Failure(kExitIo, o.imu_path + ": cannot open for writing");
@@ -230,9 +227,4 @@ int Run(const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Options options;
-  return cli::RunProgram(
-      kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &options); },
-      [&] { return Run(options); });
-}
+int main(int argc, char** argv) { return cli::RunProgram(kProgram, argc, argv, ParseArgs, Run); }

@@ -1,11 +1,9 @@
 // The main of every imupos program: read the command line, run, and turn what happened into the
 // exit code and the message. A program gives its name and usage, a parse step and a run step:
 //
-//   int main(int argc, char** argv) {
-//     Options options;
-//     return imupos::cli::RunProgram(
-//         kProgram, argc, argv, [&](int n, char** v) { return ParseArgs(n, v, &options); },
-//         [&] { return Run(options); });
+//   cli::Parsed ParseArgs(int argc, char** argv, Options* options);  // throws cli::UsageError
+//   int Run(const Options& options);                                  // returns the exit code
+//   int main(int argc, char** argv) { return cli::RunProgram(kProgram, argc, argv, ParseArgs, Run);
 //   }
 //
 // The parse step is where a command-line library goes (it maps its own help and parse errors to
@@ -64,5 +62,16 @@ bool IsHelp(const std::string& arg);
 int RunProgram(const Program& program, int argc, char** argv,
                const std::function<Parsed(int argc, char** argv)>& parse,
                const std::function<int()>& run);
+
+// The same with the program's options made here: parse fills them, run reads them.
+template <class Options>
+int RunProgram(const Program& program, int argc, char** argv,
+               Parsed (*parse)(int argc, char** argv, Options* options),
+               int (*run)(const Options& options)) {
+  Options options;
+  return RunProgram(
+      program, argc, argv, [&](int n, char** v) { return parse(n, v, &options); },
+      [&] { return run(options); });
+}
 
 }  // namespace imupos::cli
