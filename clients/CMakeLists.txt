@@ -6,7 +6,16 @@ add_executable(imupos-headset headset/headset_main.cpp)
 target_link_libraries(imupos-headset PRIVATE imupos::cli imupos::dds imupos::sim imupos::csv
                                              imupos::build_flags)
 
-add_executable(imupos-listen listen/listen_main.cpp)
+# imupos-listen: listen_main.cpp parses and runs; listener.cpp subscribes and runs the loop;
+# table.cpp (the live view), pose_csv.cpp (poses paired with their stillness, as TRAJ.csv) and
+# plot.cpp (the SVG) are its parts.
+add_executable(imupos-listen
+  listen/listen_main.cpp
+  listen/listener.cpp
+  listen/table.cpp
+  listen/pose_csv.cpp
+  listen/plot.cpp)
+target_include_directories(imupos-listen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imupos-listen PRIVATE imupos::cli imupos::dds imupos::eval imupos::csv
                                             imupos::build_flags)
 

@@ -1,0 +1,31 @@
+// What imupos-listen is asked to do: its command line (listen_main.cpp) as values.
+#pragma once
+
+#include <string>
+
+#include "imupos/dds/participant.hpp"
+
+namespace imupos::listen {
+
+struct Options {
+  std::string device_id;  // empty: every device
+  std::string csv;
+  std::string svg;
+  std::string truth;
+  double duration_s = 0.0;    // 0: no limit
+  double until_idle_s = 0.0;  // 0: no limit
+  double period_s = 1.0;
+  long domain = 0;
+  std::string qos;  // empty: the shipped QoS file
+  std::string dds_profile = dds::kDdsProfileNetwork;
+};
+
+// Exit codes: 0 done, 1 a file could not be read or written, 2 usage error, 3 DDS set-up failed.
+constexpr int kExitFile = 1;
+constexpr int kExitDds = 3;
+
+// Subscribes, shows the table until a signal, --duration or --until-idle, then writes the files
+// and the summary (listener.cpp).
+int Run(const Options& options);
+
+}  // namespace imupos::listen
