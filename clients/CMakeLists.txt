@@ -1,8 +1,20 @@
 # Clients of imupos-service: imupos-headset (an IMU publisher: simulator or recording),
 # imupos-listen (the live view, CSV and plot of what the service publishes) and the smallest
-# example client. Added by the top CMakeLists.txt when IMUPOS_BUILD_DDS is ON.
+# example client. Added by the top CMakeLists.txt when IMUPOS_BUILD_DDS is ON. common/ holds what
+# the two clients share (their DDS options).
 
-add_executable(imupos-headset headset/headset_main.cpp)
+# imupos-headset: headset_main.cpp parses and runs; headset.cpp sends and sums up, from
+# source.cpp (the readings), pacer.cpp (when each is due), sender.cpp (the DDS writer) and
+# progress.cpp (the bar).
+add_executable(imupos-headset
+  headset/headset_main.cpp
+  headset/headset.cpp
+  headset/source.cpp
+  headset/pacer.cpp
+  headset/sender.cpp
+  headset/progress.cpp
+  common/dds_options.cpp)
+target_include_directories(imupos-headset PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imupos-headset PRIVATE imupos::cli imupos::dds imupos::sim imupos::csv
                                              imupos::build_flags)
 
@@ -14,7 +26,8 @@ add_executable(imupos-listen
   listen/listener.cpp
   listen/table.cpp
   listen/pose_csv.cpp
-  listen/plot.cpp)
+  listen/plot.cpp
+  common/dds_options.cpp)
 target_include_directories(imupos-listen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(imupos-listen PRIVATE imupos::cli imupos::dds imupos::eval imupos::csv
                                             imupos::build_flags)

@@ -73,15 +73,7 @@ cli::Parsed ParseArgs(int argc, char** argv, Options* a) {
       if (!seconds(&a->period_s) || a->period_s < 0.05) {
         throw UsageError("--period " + v + ": must be seconds >= 0.05");
       }
-    } else if (k == "--domain") {
-      if (!cli::ParseDomainId(v, &a->domain)) {
-        throw UsageError("--domain " + v + ": must be " + cli::DomainIdRule());
-      }
-    } else if (k == "--qos") {
-      a->qos = v;
-    } else if (k == "--dds-profile") {
-      a->dds_profile = v;
-    } else {
+    } else if (!imupos::clients::ParseDdsOption(k, v, &a->dds)) {
       throw UsageError("unknown argument '" + k + "'");
     }
   }

@@ -86,8 +86,9 @@ Subscriptions::Subscriptions(const Options& options, Store* store, PoseCsv* csv)
       csv_(csv),
       keep_track_(!options.svg.empty() || !options.truth.empty()) {
   try {
-    dds::LoadQosProfiles(options.qos.empty() ? dds::DefaultQosFile() : options.qos);
-    participant_.emplace(static_cast<int>(options.domain), options.dds_profile, "imupos-listen");
+    dds::LoadQosProfiles(options.dds.qos.empty() ? dds::DefaultQosFile() : options.dds.qos);
+    participant_.emplace(static_cast<int>(options.dds.domain), options.dds.dds_profile,
+                         "imupos-listen");
     dds::Participant& p = *participant_;
     const auto mask = fdds::StatusMask::data_available();
     pose_reader_ = p.MakeReader(p.MakeTopic(dds::kPoseTopic, new msg::PosePubSubType()),
@@ -253,7 +254,7 @@ int Run(const Options& options) {
   Store store;
   {
     const Subscriptions subscriptions(options, &store, &csv);
-    std::fprintf(stderr, "imupos-listen: listening on domain %ld to %s%s\n", options.domain,
+    std::fprintf(stderr, "imupos-listen: listening on domain %ld to %s%s\n", options.dds.domain,
                  options.device_id.empty() ? "every device" : "device ", options.device_id.c_str());
     ShowUntilDone(options, subscriptions, &store, &csv);
   }  // readers deleted: no handler runs after this

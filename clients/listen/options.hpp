@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "imupos/dds/participant.hpp"
+#include "common/dds_options.hpp"
 
 namespace imupos::listen {
 
@@ -15,9 +15,7 @@ struct Options {
   double duration_s = 0.0;    // 0: no limit
   double until_idle_s = 0.0;  // 0: no limit
   double period_s = 1.0;
-  long domain = 0;
-  std::string qos;  // empty: the shipped QoS file
-  std::string dds_profile = dds::kDdsProfileNetwork;
+  clients::DdsOptions dds;  // --domain, --qos, --dds-profile
 };
 
 // Exit codes: 0 done, 1 a file could not be read or written, 2 usage error, 3 DDS set-up failed.

@@ -1,0 +1,43 @@
+// What imupos-headset is asked to do: its command line (headset_main.cpp) as values.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/dds_options.hpp"
+
+namespace imupos::headset {
+
+struct Options {
+  std::string scenario = "forward_back_1m";
+  std::string sensor = "bmi";
+  std::uint64_t seed = 1;
+  double rate_hz = 0.0;  // 0: the sensor's
+  std::string truth;
+  std::string csv;
+  long devices = 1;
+  std::string device_id;
+  double speed = 1.0;
+  long batch = 0;           // 0: single readings
+  clients::DdsOptions dds;  // --domain, --qos, --dds-profile
+  double wait_s = 15.0;
+};
+
+// Exit codes: 0 everything sent and acknowledged; 1 no reader matched in time, a write failed,
+// the readers did not acknowledge, or a file could not be read or written; 2 usage error;
+// 3 DDS set-up failed; 4 stopped by SIGINT/SIGTERM before the end.
+constexpr int kExitFailed = 1;
+constexpr int kExitDds = 3;
+constexpr int kExitStopped = 4;
+
+// The IDL bound of ImuBatch::readings.
+constexpr long kMaxBatch = 64;
+
+// The device ids: --device-id, or headset-0 .. headset-(N-1).
+std::vector<std::string> DeviceIds(const Options& options);
+
+// Sends every reading of every device, paced, and prints the summary (headset.cpp).
+int Run(const Options& options);
+
+}  // namespace imupos::headset
