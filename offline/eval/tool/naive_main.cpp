@@ -16,8 +16,6 @@
 namespace {
 
 namespace cli = imupos::cli;
-namespace csv = imupos::csv;
-namespace eval = imupos::eval;
 
 constexpr const char* kUsage =
     "usage: imupos-naive --input IMU.csv --output TRAJ.csv [--align-s S]\n"
@@ -38,7 +36,7 @@ const cli::Program kProgram{"imupos-naive", kUsage};
 
 struct Args {
   std::string input, output, onsets_path;
-  eval::NaiveOptions options;
+  imupos::eval::NaiveOptions options;
 };
 
 cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
@@ -73,11 +71,11 @@ cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
 }
 
 int Run(const Args& args) {
-  eval::NaiveOptions options = args.options;
+  imupos::eval::NaiveOptions options = args.options;
   std::string err;
   if (!args.onsets_path.empty()) {
-    std::vector<eval::GroundTruthRow> gt;
-    if (!eval::ReadBroadGroundTruth(args.onsets_path, &gt, &err)) {
+    std::vector<imupos::eval::GroundTruthRow> gt;
+    if (!imupos::eval::ReadBroadGroundTruth(args.onsets_path, &gt, &err)) {
       std::cerr << "imupos-naive: " << err << "\n";
       return kExitFile;
     }
@@ -86,13 +84,13 @@ int Run(const Args& args) {
     }
   }
   std::vector<imupos::core::ImuSample> samples;
-  if (!csv::ReadImuCsv(args.input, &samples, &err)) {
+  if (!imupos::csv::ReadImuCsv(args.input, &samples, &err)) {
     std::cerr << "imupos-naive: " << err << "\n";
     return kExitFile;
   }
-  const std::vector<csv::TrajRow> rows = eval::NaiveStrapdown(samples, options);
+  const std::vector<imupos::csv::TrajRow> rows = imupos::eval::NaiveStrapdown(samples, options);
   // Every row valid: the baseline is aligned from its first sample on.
-  csv::TrajWriter out(csv::TrajColumns::kPoseValid);
+  imupos::csv::TrajWriter out(imupos::csv::TrajColumns::kPoseValid);
   const bool opened = out.Open(args.output);
   for (const auto& r : rows) out.Write(r);
   if (!opened || !out.Close()) {

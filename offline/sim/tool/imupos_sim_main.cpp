@@ -52,8 +52,6 @@ constexpr const char* kUsage =
     "  --help            print this text and exit\n"
     "Exit codes: 0 done, 1 cannot write an output file, 2 usage error.\n";
 
-constexpr int kExitIo = cli::kExitFailure;
-
 const cli::Program kProgram{"imupos-sim", kUsage};
 
 struct Options {
@@ -203,10 +201,10 @@ int Run(const Options& o) {
     throw cli::UsageError(e.what());
   }
   std::ofstream imu(o.imu_path);
-  if (!imu) throw cli::Failure(kExitIo, o.imu_path + ": cannot open for writing");
+  if (!imu) throw cli::Failure(cli::kExitFailure, o.imu_path + ": cannot open for writing");
   imupos::csv::TrajWriter truth(imupos::csv::TrajColumns::kPose);
   if (!truth.Open(o.truth_path)) {
-    throw cli::Failure(kExitIo, o.truth_path + ": cannot open for writing");
+    throw cli::Failure(cli::kExitFailure, o.truth_path + ": cannot open for writing");
   }
   PrintConfiguration(o, *simulator);
   imupos::csv::WriteImuCsvHeader(imu);
@@ -218,8 +216,8 @@ int Run(const Options& o) {
   }
   imu.close();
   const bool truth_written = truth.Close();
-  if (!imu) throw cli::Failure(kExitIo, o.imu_path + ": write failed");
-  if (!truth_written) throw cli::Failure(kExitIo, o.truth_path + ": write failed");
+  if (!imu) throw cli::Failure(cli::kExitFailure, o.imu_path + ": write failed");
+  if (!truth_written) throw cli::Failure(cli::kExitFailure, o.truth_path + ": write failed");
   std::cout << "  wrote " << simulator->sample_count() << " rows to " << o.imu_path << " and "
             << o.truth_path << "\n";
   return cli::kExitOk;
