@@ -1,8 +1,11 @@
 // imupos-headset's run: the readings of every device from the source, paced, written, then the
 // summary.
+#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "headset/options.hpp"
 #include "headset/pacer.hpp"

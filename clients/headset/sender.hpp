@@ -14,10 +14,6 @@
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imupos.h"
 
-namespace eprosima::fastdds::dds {
-class DataWriter;
-}
-
 namespace imupos::headset {
 
 class Sender {
