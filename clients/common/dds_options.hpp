@@ -7,6 +7,10 @@
 
 namespace imupos::clients {
 
+// The exit code of both clients when the DDS set-up (QoS file, participant, topics, readers or
+// writers) fails.
+constexpr int kExitDds = 3;
+
 struct DdsOptions {
   long domain = 0;
   std::string qos;  // empty: the shipped QoS file

@@ -28,7 +28,7 @@ struct Options {
 // the readers did not acknowledge, or a file could not be read or written; 2 usage error;
 // 3 DDS set-up failed; 4 stopped by SIGINT/SIGTERM before the end.
 constexpr int kExitFailed = 1;
-constexpr int kExitDds = 3;
+using clients::kExitDds;
 constexpr int kExitStopped = 4;
 
 // The IDL bound of ImuBatch::readings.

@@ -20,7 +20,7 @@ struct Options {
 
 // Exit codes: 0 done, 1 a file could not be read or written, 2 usage error, 3 DDS set-up failed.
 constexpr int kExitFile = 1;
-constexpr int kExitDds = 3;
+using clients::kExitDds;
 
 // Subscribes, shows the table until a signal, --duration or --until-idle, then writes the files
 // and the summary (listener.cpp).
