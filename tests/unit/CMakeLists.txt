@@ -11,6 +11,7 @@
 #   support  the test support's own readers (the loopback guard's /proc parsers)
 #   dds      the one IDL <-> core conversion point and the QoS file (with IMUPOS_BUILD_DDS)
 add_executable(imupos_unit_tests
+  core/ring_buffer_test.cpp
   core/sample_gate_test.cpp
   core/stillness_test.cpp
   core/bias_test.cpp
