@@ -4,7 +4,7 @@ add_library(imupos_core
   src/types.cpp
   src/sample_gate.cpp
   src/stillness.cpp
-  src/bias.cpp
+  src/rest_window.cpp
   src/attitude.cpp
   src/estimator.cpp)
 add_library(imupos::core ALIAS imupos_core)

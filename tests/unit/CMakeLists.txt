@@ -14,7 +14,7 @@ add_executable(imupos_unit_tests
   core/ring_buffer_test.cpp
   core/sample_gate_test.cpp
   core/stillness_test.cpp
-  core/bias_test.cpp
+  core/rest_window_test.cpp
   core/attitude_test.cpp
   core/estimator_test.cpp
   csv/csv_test.cpp

@@ -5,15 +5,13 @@
 #include <vector>
 
 #include "imupos/core/attitude.hpp"
-#include "imupos/core/bias.hpp"
+#include "imupos/core/rest_window.hpp"
 #include "imupos/core/sample_gate.hpp"
 #include "imupos/core/stillness.hpp"
 
 namespace imupos::core {
 namespace {
 
-// A rest must hold at least this many samples before its statistics are trusted.
-constexpr std::size_t kMinRestSamples = 16;
 // Motions shorter than this say too little about tilt drift to learn from.
 constexpr double kMinMotionForDriftS = 0.5;
 // Share of each new tilt-drift measurement taken into the carried estimate.
@@ -203,7 +201,7 @@ class DeviceEstimator::Impl {
   EstimatorConfig config;
   SampleGate gate;
   StillnessDetector detector;
-  RestBuffer rest;
+  RestWindow rest;
   std::vector<HistEntry> history;
   std::size_t hist_head = 0, hist_count = 0;
 

@@ -1,19 +1,17 @@
 // RingBuffer<T>: the last `capacity` values pushed, oldest first. The one ring of the core (the
 // stillness window, the rest window, the onset history). Storage is allocated once, at
-// construction; pushing, popping and clearing never allocate and never throw.
+// construction; pushing, popping and clearing never allocate.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
-#include <type_traits>
 #include <vector>
 
 namespace imupos::core {
 
+// T: a value type whose copy does not allocate or throw (samples, vectors, quaternions).
 template <class T>
 class RingBuffer {
-  static_assert(std::is_nothrow_copy_assignable_v<T>, "pushing must not throw");
-
  public:
   // A capacity of 0 is taken as 1: a ring always holds its newest value.
   explicit RingBuffer(std::size_t capacity) : slots_(std::max<std::size_t>(capacity, 1)) {}

@@ -1,12 +1,15 @@
-// RestBuffer: the samples of the current rest (the last N of them) and the statistics the
-// estimator takes from them: medians (the paper's zero bias), robust spreads, means and noise.
-// Medians cost O(N) and are taken a few times per rest, never per sample.
+// RestWindow: the samples of the current rest (the last N of them, bias.rest_window) and the
+// statistics the estimator takes from them: medians (the paper's zero bias), clipped means,
+// robust spreads, means and noise. Medians cost O(N) and are taken a few times per rest, never
+// per sample.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "imupos/core/ring_buffer.hpp"
 #include "imupos/core/types.hpp"
 
 namespace imupos::core {
@@ -14,6 +17,9 @@ namespace imupos::core {
 // Samples further than this many robust spreads from the median are left out of the clipped
 // mean: Gaussian noise reaches it once in 16000 samples, a tap or a spike far more often.
 inline constexpr double kClipSpreads = 4.0;
+
+// A rest must hold at least this many samples before its statistics are trusted.
+inline constexpr std::size_t kMinRestSamples = 16;
 
 struct RestStats {
   std::uint32_t count = 0;
@@ -31,13 +37,13 @@ struct RestStats {
   Eigen::Vector3d gyro_std = Eigen::Vector3d::Zero();
 };
 
-class RestBuffer {
+class RestWindow {
  public:
-  explicit RestBuffer(std::size_t capacity);
+  explicit RestWindow(std::size_t capacity);
 
-  void Push(const ImuSample& sample) noexcept;
-  void Clear() noexcept { count_ = 0; }
-  std::size_t size() const noexcept { return count_; }
+  void Push(const ImuSample& sample) noexcept { samples_.PushBack(sample); }
+  void Clear() noexcept { samples_.Clear(); }
+  std::size_t size() const noexcept { return samples_.size(); }
 
   // Statistics over the buffered samples no later than cutoff_t_ns (later ones may belong to a
   // motion the detector has not seen yet). False when fewer than min_count qualify.
@@ -49,11 +55,15 @@ class RestBuffer {
   double GyroBlockMeanStd(std::int64_t block_ns) const noexcept;
 
  private:
+  // One channel's statistics over column_[0..n).
+  struct Channel {
+    double mean, sd, median, spread, clipped_mean;
+  };
+  Channel Describe(std::size_t n) noexcept;
   double MedianOf(std::size_t n) noexcept;  // of scratch_[0..n), reorders it
 
-  std::vector<ImuSample> ring_;
-  std::size_t head_ = 0, count_ = 0;
-  std::vector<double> scratch_, column_;
+  RingBuffer<ImuSample> samples_;
+  std::vector<double> scratch_, column_;  // one channel's values, sized once
 };
 
 }  // namespace imupos::core

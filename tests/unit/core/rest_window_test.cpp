@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "imupos/core/bias.hpp"
+#include "imupos/core/rest_window.hpp"
 
 namespace imupos::core {
 namespace {
@@ -16,8 +16,8 @@ ImuSample Sample(std::int64_t t, double ax, double gz) {
   return s;
 }
 
-TEST(RestBuffer, MedianIgnoresOutliersUnlikeTheMean) {
-  RestBuffer b(64);
+TEST(RestWindow, MedianIgnoresOutliersUnlikeTheMean) {
+  RestWindow b(64);
   for (int i = 0; i < 20; ++i) b.Push(Sample(i, i == 7 ? 100.0 : 1.0 + 0.01 * (i % 3), 0.5));
   RestStats st;
   ASSERT_TRUE(b.Compute(1000, 16, &st));
@@ -28,8 +28,8 @@ TEST(RestBuffer, MedianIgnoresOutliersUnlikeTheMean) {
   EXPECT_LT(st.accel_spread.x(), 0.02);
 }
 
-TEST(RestBuffer, KeepsOnlyTheLastNSamples) {
-  RestBuffer b(16);
+TEST(RestWindow, KeepsOnlyTheLastNSamples) {
+  RestWindow b(16);
   for (int i = 0; i < 40; ++i) b.Push(Sample(i, i < 24 ? 5.0 : 1.0, 0));
   RestStats st;
   ASSERT_TRUE(b.Compute(1000, 16, &st));
@@ -38,8 +38,8 @@ TEST(RestBuffer, KeepsOnlyTheLastNSamples) {
   EXPECT_EQ(st.last_t_ns, 39);
 }
 
-TEST(RestBuffer, ExcludesSamplesAfterTheCutoff) {
-  RestBuffer b(64);
+TEST(RestWindow, ExcludesSamplesAfterTheCutoff) {
+  RestWindow b(64);
   for (int i = 0; i < 40; ++i) b.Push(Sample(i, i < 30 ? 1.0 : 9.0, 0));
   RestStats st;
   ASSERT_TRUE(b.Compute(29, 16, &st));
@@ -48,16 +48,16 @@ TEST(RestBuffer, ExcludesSamplesAfterTheCutoff) {
   EXPECT_FALSE(b.Compute(10, 16, &st));  // too few before the cut-off
 }
 
-TEST(RestBuffer, EvenCountMedianAveragesTheMiddlePair) {
-  RestBuffer b(64);
+TEST(RestWindow, EvenCountMedianAveragesTheMiddlePair) {
+  RestWindow b(64);
   for (int i = 0; i < 16; ++i) b.Push(Sample(i, static_cast<double>(i), 0));
   RestStats st;
   ASSERT_TRUE(b.Compute(1000, 16, &st));
   EXPECT_DOUBLE_EQ(st.accel_median.x(), 7.5);
 }
 
-TEST(RestBuffer, ClippedMeanIgnoresASpikeAsTheMedianDoes) {
-  RestBuffer b(64);
+TEST(RestWindow, ClippedMeanIgnoresASpikeAsTheMedianDoes) {
+  RestWindow b(64);
   for (int i = 0; i < 20; ++i) b.Push(Sample(i, i == 7 ? 100.0 : 1.0 + 0.01 * (i % 3), 0.5));
   RestStats st;
   ASSERT_TRUE(b.Compute(1000, 16, &st));
@@ -66,11 +66,11 @@ TEST(RestBuffer, ClippedMeanIgnoresASpikeAsTheMedianDoes) {
   EXPECT_DOUBLE_EQ(st.gyro_clipped_mean.z(), 0.5);  // all samples equal: spread 0
 }
 
-TEST(RestBuffer, ClippedMeanOfQuantisedSamplesIsFinerThanTheirStep) {
+TEST(RestWindow, ClippedMeanOfQuantisedSamplesIsFinerThanTheirStep) {
   // A phone gyro's output step (1/16.4 deg/s), noise of about 3.7 steps, a true rate of 0.3
   // steps: the median can only land on a step or halfway between two.
   constexpr double kStep = 1.0e-3, kTrue = 0.3e-3, kSigma = 3.7e-3;
-  RestBuffer b(2048);
+  RestWindow b(2048);
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, kSigma);
   for (int i = 0; i < 2048; ++i) {
@@ -83,6 +83,36 @@ TEST(RestBuffer, ClippedMeanOfQuantisedSamplesIsFinerThanTheirStep) {
   // Standard error of the mean: 3.7e-3 / sqrt(2048) = 0.08e-3.
   EXPECT_NEAR(st.gyro_clipped_mean.z(), kTrue, 0.25e-3);
   EXPECT_LT(std::fabs(st.gyro_clipped_mean.z() - kTrue), std::fabs(st.gyro_median.z() - kTrue));
+}
+
+TEST(RestWindow, BlockMeanNoiseOfWhiteNoiseFallsAsTheRootOfTheBlockLength) {
+  // 4000 samples of white gyro noise in blocks of 40: each block mean has sigma / sqrt(40).
+  constexpr double kSigma = 2e-3;
+  RestWindow b(4000);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, kSigma);
+  for (int i = 0; i < 4000; ++i) {
+    ImuSample s = Sample(i, 0.0, 0.0);
+    s.gyro_rad_s = {noise(rng), noise(rng), noise(rng)};
+    b.Push(s);
+  }
+  const double block_std = b.GyroBlockMeanStd(40);
+  EXPECT_NEAR(block_std, kSigma / std::sqrt(40.0), 0.1 * kSigma / std::sqrt(40.0));
+  EXPECT_EQ(b.GyroBlockMeanStd(2000), 0.0);  // two blocks: fewer than four fit
+  EXPECT_EQ(b.GyroBlockMeanStd(0), 0.0);
+}
+
+TEST(RestWindow, ClearForgetsTheSamples) {
+  RestWindow b(64);
+  for (int i = 0; i < 20; ++i) b.Push(Sample(i, 1.0, 0));
+  b.Clear();
+  EXPECT_EQ(b.size(), 0u);
+  RestStats st;
+  EXPECT_FALSE(b.Compute(1000, 1, &st));
+  for (int i = 100; i < 116; ++i) b.Push(Sample(i, 2.0, 0));
+  ASSERT_TRUE(b.Compute(1000, kMinRestSamples, &st));
+  EXPECT_EQ(st.first_t_ns, 100);
+  EXPECT_DOUBLE_EQ(st.accel_mean.x(), 2.0);
 }
 
 }  // namespace
