@@ -3,7 +3,10 @@
 add_library(imupos_core
   src/types.cpp
   src/sample_gate.cpp
-  src/stillness.cpp
+  src/rest_detector.cpp
+  src/window_statistic_detector.cpp
+  src/step_difference_detector.cpp
+  src/force_gates.cpp
   src/rest_window.cpp
   src/attitude.cpp
   src/estimator.cpp)

@@ -13,7 +13,8 @@
 add_executable(imupos_unit_tests
   core/ring_buffer_test.cpp
   core/sample_gate_test.cpp
-  core/stillness_test.cpp
+  core/rest_detector_test.cpp
+  core/force_gates_test.cpp
   core/rest_window_test.cpp
   core/attitude_test.cpp
   core/estimator_test.cpp

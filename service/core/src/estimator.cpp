@@ -5,9 +5,10 @@
 #include <vector>
 
 #include "imupos/core/attitude.hpp"
+#include "imupos/core/force_gates.hpp"
+#include "imupos/core/rest_detector.hpp"
 #include "imupos/core/rest_window.hpp"
 #include "imupos/core/sample_gate.hpp"
-#include "imupos/core/stillness.hpp"
 
 namespace imupos::core {
 namespace {
@@ -24,18 +25,18 @@ class DeviceEstimator::Impl {
   explicit Impl(const EstimatorConfig& c)
       : config(c),
         gate(c.gate),
-        detector(c.stillness),
+        detector(MakeRestDetector(c.stillness)),
+        gates(c.stillness, detector->force_gates_apply()),
         rest(static_cast<std::size_t>(std::max(c.bias.median_window, 1))),
-        history(
-            static_cast<std::size_t>(std::ceil((detector.lag_s() + c.integration.onset_margin_s) *
-                                               StillnessDetector::kMaxRateHz)) +
-            4) {
+        history(static_cast<std::size_t>(
+                    std::ceil((detector->lag_s() + c.integration.onset_margin_s) * kMaxRateHz)) +
+                4) {
     Reset();
   }
 
   void Reset() noexcept {
     gate.Reset();
-    detector.Reset();
+    detector->Reset();
     rest.Clear();
     hist_head = hist_count = 0;
     counters = SampleCounters{};
@@ -62,14 +63,12 @@ class DeviceEstimator::Impl {
     v.setZero();
     a_prev.setZero();
     raw_still_since_ns = -1;
-    steady_since_ns = -1;
     state_since_ns = 0;
     last_zupt_ns = 0;
     motion_start_ns = 0;
     rest_start_ns = 0;
     rest_pushes_since_bias = 0;
-    rest_force_sum.setZero();
-    rest_force_n = 0;
+    gates.Reset();
     have_prev = false;
     g_lowpass.setZero();
     tilt_corr.setZero();
@@ -145,7 +144,7 @@ class DeviceEstimator::Impl {
   void UseGyroBias(const RestStats& st) noexcept {
     bias.gyro_body_rad_s = GyroBias(st);
     gyro_bias_sigma_rad_s = gyro_noise / std::sqrt(static_cast<double>(std::max(st.count, 1u)));
-    detector.SetGyroBias(bias.gyro_body_rad_s);
+    detector->SetGyroBias(bias.gyro_body_rad_s);
   }
   void Align(const RestStats& st, std::int64_t t_ns) noexcept;
   // Books a new estimate from a rest's statistics (sequence, window, spreads) and applies the
@@ -158,49 +157,12 @@ class DeviceEstimator::Impl {
   // levelled (its age less the hold after a stop).
   void Relevel(double dt_s, double levelled_s) noexcept;
   void CompareRest(std::int64_t t_ns) noexcept;
-  // During motion: has the window test said rest, with a constant horizontal force, for
-  // steady_force_still_s? (A rest seen through a tilt error; see StillnessConfig.)
-  bool SteadyForceRest(std::int64_t t_ns) noexcept {
-    if (state != MotionState::kMoving || !detector.still() ||
-        config.stillness.detector != DetectorKind::kStatistical) {
-      steady_since_ns = -1;
-      return false;
-    }
-    const Eigen::Vector2d h = (q_int * detector.mean_accel()).head<2>();
-    if (steady_since_ns < 0 ||
-        (h - steady_force_h).norm() > config.stillness.horizontal_accel_limit_m_s2) {
-      steady_since_ns = t_ns;
-      steady_force_h = h;
-      return false;
-    }
-    return NsToS(t_ns - steady_since_ns) >= config.stillness.steady_force_still_s;
-  }
-  bool NoSustainedAcceleration(std::int64_t t_ns) const noexcept {
-    if (config.stillness.detector != DetectorKind::kStatistical ||
-        state == MotionState::kUnaligned) {
-      return true;
-    }
-    if (state == MotionState::kStill) {
-      // At rest, compare with the rest's own mean force: a push shows as a change, while a tilt
-      // error left by the last motion (being re-levelled) cancels out.
-      if (rest_force_n == 0) return true;
-      const Eigen::Vector3d change =
-          q_int * (detector.mean_accel() - rest_force_sum / static_cast<double>(rest_force_n));
-      return change.head<2>().norm() <= config.stillness.horizontal_accel_limit_m_s2;
-    }
-    // A claim of rest during motion: the force must be near vertical in the gyro attitude,
-    // allowing for the tilt the gyro may have drifted since the last stop.
-    const double since_zupt_s = NsToS(t_ns - last_zupt_ns);
-    const double limit = config.stillness.horizontal_accel_limit_m_s2 +
-                         gravity * config.stillness.tilt_drift_allowance_rad_s * since_zupt_s;
-    const Eigen::Vector3d f_nav = q_int * detector.mean_accel();
-    return f_nav.head<2>().norm() <= limit;
-  }
   void Publish(std::int64_t t_ns) noexcept;
 
   EstimatorConfig config;
   SampleGate gate;
-  StillnessDetector detector;
+  std::unique_ptr<RestDetector> detector;
+  ForceGates gates;
   RestWindow rest;
   std::vector<HistEntry> history;
   std::size_t hist_head = 0, hist_count = 0;
@@ -226,12 +188,8 @@ class DeviceEstimator::Impl {
   double tilt_drift_rate_rad_s = 0.0;  // measured at stops: gravity mismatch / motion time
   bool have_prev = false;
   std::int64_t raw_still_since_ns = -1, state_since_ns = 0, last_zupt_ns = 0;
-  std::int64_t steady_since_ns = -1;  // see SteadyForceRest
-  Eigen::Vector2d steady_force_h = Eigen::Vector2d::Zero();
   std::int64_t motion_start_ns = 0, rest_start_ns = 0;
   std::size_t rest_pushes_since_bias = 0;
-  Eigen::Vector3d rest_force_sum = Eigen::Vector3d::Zero();  // body force summed over this rest
-  std::size_t rest_force_n = 0;
   Eigen::Quaterniond q_rest_entry = Eigen::Quaterniond::Identity();  // attitude at the stop
   bool rest_compared = true;       // this rest's tilt comparison is done (or not wanted)
   bool rest_has_estimate = false;  // a bias estimate was taken in this rest
@@ -259,7 +217,7 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
     if (gyro_noise > 0.0 && gravity > 0.0) {
       relevel_slowest_s = std::min(relevel_slowest_s, accel_noise / (gravity * gyro_noise));
     }
-    detector.SetNoise(
+    detector->SetNoise(
         accel_noise, gyro_noise, gravity,
         rest.GyroBlockMeanStd(static_cast<std::int64_t>(config.stillness.window_s * kNsPerS)));
   }
@@ -285,8 +243,7 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
   last_zupt_ns = t_ns;
   rest_start_ns = st.first_t_ns;
   rest_pushes_since_bias = 0;
-  rest_force_sum.setZero();
-  rest_force_n = 0;
+  gates.BeginRest();
   rest_has_estimate = true;  // the alignment rest gives the first estimate
   v.setZero();
   result.aligned_now = true;
@@ -334,7 +291,7 @@ bool DeviceEstimator::Impl::TakeBias(std::int64_t cutoff_ns) noexcept {
 }
 
 void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
-  const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
+  const std::int64_t lag_ns = static_cast<std::int64_t>(detector->lag_s() * kNsPerS);
   // The window test saw no motion before one lag ago, which bounds the bias cut-off. A smooth
   // start (acceleration rising from zero) has moved the device a little before that: the
   // integration restarts a margin earlier, where extra rest samples cost only their noise.
@@ -379,7 +336,7 @@ void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
 }
 
 void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
-  const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
+  const std::int64_t lag_ns = static_cast<std::int64_t>(detector->lag_s() * kNsPerS);
   // The motion ended about one detector lag before the test first said rest.
   const std::int64_t stop_ns = std::max(motion_start_ns, raw_still_since_ns - lag_ns);
   last_motion_s = NsToS(stop_ns - motion_start_ns);
@@ -398,15 +355,14 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
   state_since_ns = t_ns;
   rest_start_ns = t_ns;
   rest_pushes_since_bias = 0;
-  rest_force_sum.setZero();
-  rest_force_n = 0;
+  gates.BeginRest();
   last_zupt_ns = t_ns;
   ++still_info.transitions;
   result.state_changed = true;
 }
 
 void DeviceEstimator::Impl::Relevel(double dt_s, double levelled_s) noexcept {
-  const Eigen::Vector3d e = TiltError(q_int, detector.mean_accel());
+  const Eigen::Vector3d e = TiltError(q_int, detector->mean_accel());
   // The level of a device at rest does not change: as the rest ages, the pull averages over more
   // of it (a running mean once levelled_s passes the base constant), until relevel_slowest_s,
   // where the gyro's own noise walks the attitude away faster than more averaging helps.
@@ -449,7 +405,7 @@ void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
   pose.p_nav_m = p;
   pose.v_nav_m_s = v;
   pose.still =
-      state == MotionState::kStill || (state == MotionState::kUnaligned && detector.still());
+      state == MotionState::kStill || (state == MotionState::kUnaligned && detector->still());
   pose.time_since_zupt_s = state == MotionState::kStill ? 0.0 : NsToS(t_ns - last_zupt_ns);
   pose.q_nav_body = q_int;
   if (state == MotionState::kMoving && config.attitude.tilt_lowpass_time_constant_s > 0.0 &&
@@ -459,8 +415,8 @@ void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
   }
   still_info.state = state;
   still_info.still = pose.still;
-  still_info.statistic = detector.statistic();
-  still_info.threshold = detector.threshold();
+  still_info.statistic = detector->statistic();
+  still_info.threshold = detector->threshold();
   still_info.time_in_state_s = NsToS(t_ns - state_since_ns);
 }
 
@@ -478,7 +434,7 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
     // The integration cannot bridge the gap: forget the motion state, re-align at the next rest.
     ++counters.gaps;
     result.gap = true;
-    detector.Reset();
+    detector->Reset();
     rest.Clear();
     hist_count = 0;
     ClearMotionState();
@@ -489,9 +445,8 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
   if (!have_prev) w_prev = s.gyro_rad_s;
   const Eigen::Quaterniond q_before = q_int;
 
-  detector.Update(s);
-  const bool raw_still =
-      detector.still() && (NoSustainedAcceleration(s.t_ns) || SteadyForceRest(s.t_ns));
+  detector->Update(s);
+  const bool raw_still = gates.Confirm(*detector, state, s.t_ns, last_zupt_ns, q_int, gravity);
   if (raw_still) {
     if (raw_still_since_ns < 0) raw_still_since_ns = s.t_ns;
   } else {
@@ -529,8 +484,7 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
       }
       rest.Push(s);
       ++rest_pushes_since_bias;
-      rest_force_sum += s.accel_m_s2;
-      ++rest_force_n;
+      gates.AddRestForce(s.accel_m_s2);
       if (!rest_compared && still_s >= config.attitude.rest_compare_s &&
           rest.size() >= kMinRestSamples) {
         CompareRest(s.t_ns);
@@ -544,7 +498,7 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
                                 bias.sample_count));
       if (still_s >= config.stillness.t_stop_max_s &&
           (!rest_has_estimate || rest_pushes_since_bias >= refresh)) {
-        const std::int64_t lag_ns = static_cast<std::int64_t>(detector.lag_s() * kNsPerS);
+        const std::int64_t lag_ns = static_cast<std::int64_t>(detector->lag_s() * kNsPerS);
         TakeBias(s.t_ns - lag_ns);
       }
       break;

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "analytic.hpp"
-#include "imupos/core/stillness.hpp"
+#include "imupos/core/rest_detector.hpp"
+#include "imupos/core/step_difference_detector.hpp"
+#include "imupos/core/window_statistic_detector.hpp"
 
 namespace imupos::core {
 namespace {
@@ -9,7 +13,7 @@ namespace {
 using test::kG;
 
 // Feeds samples and returns the share of them the detector called still.
-double StillShare(StillnessDetector& d, const std::vector<ImuSample>& samples, double from_s,
+double StillShare(RestDetector& d, const std::vector<ImuSample>& samples, double from_s,
                   double to_s) {
   std::size_t n = 0, still = 0;
   for (const auto& s : samples) {
@@ -25,7 +29,7 @@ double StillShare(StillnessDetector& d, const std::vector<ImuSample>& samples, d
 
 TEST(StatisticalDetector, CallsANoisyRestStillOnceCalibrated) {
   StillnessConfig c;
-  StillnessDetector d(c);
+  WindowStatisticDetector d(c);
   test::Noise noise = test::MemsNoise();
   d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
              (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
@@ -35,7 +39,7 @@ TEST(StatisticalDetector, CallsANoisyRestStillOnceCalibrated) {
 }
 
 TEST(StatisticalDetector, BootstrapLimitsAcceptARestBeforeNoiseIsKnown) {
-  StillnessDetector d(StillnessConfig{});
+  WindowStatisticDetector d(StillnessConfig{});
   const auto samples = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise());
   EXPECT_GT(StillShare(d, samples, 0.5, 3.0), 0.99);
   EXPECT_FALSE(d.calibrated());
@@ -43,7 +47,7 @@ TEST(StatisticalDetector, BootstrapLimitsAcceptARestBeforeNoiseIsKnown) {
 
 TEST(StatisticalDetector, SlowSteadyRotationIsNotRest) {
   StillnessConfig c;
-  StillnessDetector d(c);
+  WindowStatisticDetector d(c);
   test::Noise noise = test::MemsNoise();
   d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
              (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
@@ -54,7 +58,7 @@ TEST(StatisticalDetector, SlowSteadyRotationIsNotRest) {
 }
 
 TEST(StatisticalDetector, AMoveIsNotRest) {
-  StillnessDetector d(StillnessConfig{});
+  WindowStatisticDetector d(StillnessConfig{});
   test::Noise noise = test::MemsNoise();
   d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
              (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
@@ -69,7 +73,7 @@ TEST(PaperDetector, UsesStepMeansAgainstTheNonmovingLimit) {
   StillnessConfig c;
   c.detector = DetectorKind::kPaper;
   c.step_s = 0.5;
-  StillnessDetector d(c);
+  StepDifferenceDetector d(c);
   EXPECT_DOUBLE_EQ(d.threshold(), 1.5e-3);
   // Noise-free rest: consecutive step means are equal, so the test says still.
   const auto quiet = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::Noise{});
@@ -81,9 +85,76 @@ TEST(PaperDetector, RawSampleDifferencesOnARealSensorNeverSayStill) {
   StillnessConfig c;
   c.detector = DetectorKind::kPaper;
   c.step_s = 1e-9;
-  StillnessDetector d(c);
+  StepDifferenceDetector d(c);
   const auto samples = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise());
   EXPECT_LT(StillShare(d, samples, 0.5, 3.0), 0.01);
+}
+
+TEST(RestDetectorFactory, MakesTheTestTheConfigurationNames) {
+  StillnessConfig c;
+  c.window_s = 0.2;
+  c.step_s = 0.3;
+  const std::unique_ptr<RestDetector> statistical = MakeRestDetector(c);
+  EXPECT_NE(dynamic_cast<WindowStatisticDetector*>(statistical.get()), nullptr);
+  EXPECT_DOUBLE_EQ(statistical->lag_s(), 0.2);
+  EXPECT_TRUE(statistical->force_gates_apply());
+  c.detector = DetectorKind::kPaper;
+  const std::unique_ptr<RestDetector> paper = MakeRestDetector(c);
+  EXPECT_NE(dynamic_cast<StepDifferenceDetector*>(paper.get()), nullptr);
+  EXPECT_DOUBLE_EQ(paper->lag_s(), 0.6);  // two steps
+  EXPECT_FALSE(paper->force_gates_apply());
+}
+
+TEST(StatisticalDetector, ResetForgetsTheSamplesButKeepsTheNoise) {
+  WindowStatisticDetector d(StillnessConfig{});
+  EXPECT_DOUBLE_EQ(d.threshold(), 1.0);  // bootstrap scale until the noise is known
+  test::Noise noise = test::MemsNoise();
+  d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s, kG);
+  d.SetGyroBias(noise.gyro_bias_rad_s);
+  const auto samples = test::RestMoveRest(400, 2, 0, 0, Eigen::Vector3d::Zero(), noise);
+  EXPECT_GT(StillShare(d, samples, 0.5, 2.0), 0.99);
+  d.Reset();
+  EXPECT_TRUE(d.calibrated());
+  EXPECT_FALSE(d.still());
+  EXPECT_DOUBLE_EQ(d.threshold(), StillnessConfig{}.threshold);
+  EXPECT_EQ(d.mean_accel(), Eigen::Vector3d::Zero());  // an empty window
+  d.Update(samples.front());
+  EXPECT_FALSE(d.still());  // one sample is no window
+}
+
+TEST(StatisticalDetector, MeanAccelIsTheWindowMean) {
+  StillnessConfig c;
+  c.window_s = 0.1;
+  WindowStatisticDetector d(c);
+  // 400 Hz: the 0.1 s window holds 40 samples; the last 40 have x = 1, the earlier ones x = 5.
+  for (int k = 0; k < 200; ++k) {
+    ImuSample s;
+    s.t_ns = static_cast<std::int64_t>(k) * 2'500'000;
+    s.accel_m_s2 = {k < 160 ? 5.0 : 1.0, 0.0, kG};
+    d.Update(s);
+  }
+  EXPECT_NEAR(d.mean_accel().x(), 1.0, 1e-12);
+  EXPECT_NEAR(d.mean_accel().z(), kG, 1e-12);
+}
+
+TEST(PaperDetector, MeanAccelIsTheLastFullStepAndNoiseDoesNotMoveTheLimit) {
+  StillnessConfig c;
+  c.step_s = 0.1;
+  StepDifferenceDetector d(c);
+  d.SetNoise(0.5, 0.1, kG);
+  EXPECT_TRUE(d.calibrated());
+  EXPECT_DOUBLE_EQ(d.threshold(), c.a_dot_max_m_s2);
+  // 400 Hz steps of 0.1 s: the first two steps at x = 2, then x = 3 up to 0.25 s (inside the
+  // third step, which is not complete).
+  for (int k = 0; k <= 100; ++k) {
+    ImuSample s;
+    s.t_ns = static_cast<std::int64_t>(k) * 2'500'000;
+    s.accel_m_s2 = {NsToS(s.t_ns) < 0.21 ? 2.0 : 3.0, 0.0, kG};
+    d.Update(s);
+  }
+  EXPECT_DOUBLE_EQ(d.mean_accel().x(), 2.0);
+  EXPECT_TRUE(d.still());
+  EXPECT_DOUBLE_EQ(d.threshold(), c.a_dot_max_m_s2);
 }
 
 }  // namespace

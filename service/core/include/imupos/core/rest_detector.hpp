@@ -1,0 +1,68 @@
+// RestDetector: says whether the recent samples look like rest. One class per test
+// (stillness.detector), made by MakeRestDetector; no dwell here (the estimator adds it), and no
+// physical plausibility either (force_gates.hpp judges the claims of the tests it applies to).
+//   statistical  WindowStatisticDetector (window_statistic_detector.hpp)
+//   paper        StepDifferenceDetector (step_difference_detector.hpp)
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "imupos/core/estimator_config.hpp"
+#include "imupos/core/types.hpp"
+
+namespace imupos::core {
+
+// Buffers sized by time (a detector's window, the onset history) hold samples at rates up to
+// this; above it they hold fewer seconds.
+inline constexpr double kMaxRateHz = 4000.0;
+
+class RestDetector {
+ public:
+  virtual ~RestDetector() = default;
+
+  virtual void Update(const ImuSample& sample) noexcept = 0;
+  // Forgets the samples seen (the verdict starts over); the noise and bias set below are kept.
+  virtual void Reset() noexcept = 0;
+
+  // Noise per axis (standard deviations) and |g| measured at rest; calibrated() from then on.
+  // gyro_window_mean_sigma_rad_s: the measured noise of a window's gyro mean (0: derive it as
+  // sigma / sqrt(n), which holds for white noise only).
+  void SetNoise(double accel_sigma_m_s2, double gyro_sigma_rad_s, double gravity_m_s2,
+                double gyro_window_mean_sigma_rad_s = 0.0) noexcept {
+    calibrated_ = true;
+    UseNoise(accel_sigma_m_s2, gyro_sigma_rad_s, gravity_m_s2, gyro_window_mean_sigma_rad_s);
+  }
+  // The gyro bias in use, for a test that judges the gyro against it.
+  virtual void SetGyroBias(const Eigen::Vector3d& gyro_bias_rad_s) noexcept = 0;
+
+  bool still() const noexcept { return still_; }
+  double statistic() const noexcept { return statistic_; }  // still while <= threshold()
+  double threshold() const noexcept { return threshold_; }
+  bool calibrated() const noexcept { return calibrated_; }
+  // Seconds of recent data that a motion may occupy before this test sees it.
+  virtual double lag_s() const noexcept = 0;
+  // The mean specific force (body) over the samples the verdict was taken on.
+  virtual Eigen::Vector3d mean_accel() const noexcept = 0;
+  // Whether the physical force gates (force_gates.hpp) judge this test's claims of rest. Their
+  // limits are set for, and documented with, the window test (stillness.horizontal_accel_*,
+  // steady_force_still_s).
+  virtual bool force_gates_apply() const noexcept = 0;
+
+ protected:
+  virtual void UseNoise(double accel_sigma_m_s2, double gyro_sigma_rad_s, double gravity_m_s2,
+                        double gyro_window_mean_sigma_rad_s) noexcept = 0;
+
+  // The verdict, kept by Update and Reset of each test.
+  bool still_ = false;
+  double statistic_ = 0.0;
+  double threshold_ = 0.0;
+
+ private:
+  bool calibrated_ = false;
+};
+
+// The test stillness.detector names, with its settings.
+std::unique_ptr<RestDetector> MakeRestDetector(const StillnessConfig& config);
+
+}  // namespace imupos::core

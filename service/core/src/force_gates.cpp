@@ -1,0 +1,56 @@
+#include "imupos/core/force_gates.hpp"
+
+namespace imupos::core {
+
+void ForceGates::Reset() noexcept {
+  BeginRest();
+  steady_since_ns_ = -1;
+  steady_force_h_.setZero();
+}
+
+bool ForceGates::Confirm(const RestDetector& detector, MotionState state, std::int64_t t_ns,
+                         std::int64_t last_zupt_ns, const Eigen::Quaterniond& q_nav_body,
+                         double gravity_m_s2) noexcept {
+  if (!detector.still()) return false;
+  return NoSustainedAcceleration(detector, state, t_ns, last_zupt_ns, q_nav_body, gravity_m_s2) ||
+         SteadyForce(detector, state, t_ns, q_nav_body);
+}
+
+bool ForceGates::NoSustainedAcceleration(const RestDetector& detector, MotionState state,
+                                         std::int64_t t_ns, std::int64_t last_zupt_ns,
+                                         const Eigen::Quaterniond& q_nav_body,
+                                         double gravity_m_s2) const noexcept {
+  if (!enabled_ || state == MotionState::kUnaligned) return true;
+  if (state == MotionState::kStill) {
+    // At rest, compare with the rest's own mean force: a push shows as a change, while a tilt
+    // error left by the last motion (being re-levelled) cancels out.
+    if (rest_force_n_ == 0) return true;
+    const Eigen::Vector3d change =
+        q_nav_body * (detector.mean_accel() - rest_force_sum_ / static_cast<double>(rest_force_n_));
+    return change.head<2>().norm() <= config_.horizontal_accel_limit_m_s2;
+  }
+  // A claim of rest during motion: the force must be near vertical in the gyro attitude,
+  // allowing for the tilt the gyro may have drifted since the last stop.
+  const double since_zupt_s = NsToS(t_ns - last_zupt_ns);
+  const double limit = config_.horizontal_accel_limit_m_s2 +
+                       gravity_m_s2 * config_.tilt_drift_allowance_rad_s * since_zupt_s;
+  const Eigen::Vector3d f_nav = q_nav_body * detector.mean_accel();
+  return f_nav.head<2>().norm() <= limit;
+}
+
+bool ForceGates::SteadyForce(const RestDetector& detector, MotionState state, std::int64_t t_ns,
+                             const Eigen::Quaterniond& q_nav_body) noexcept {
+  if (state != MotionState::kMoving || !detector.still() || !enabled_) {
+    steady_since_ns_ = -1;
+    return false;
+  }
+  const Eigen::Vector2d h = (q_nav_body * detector.mean_accel()).head<2>();
+  if (steady_since_ns_ < 0 || (h - steady_force_h_).norm() > config_.horizontal_accel_limit_m_s2) {
+    steady_since_ns_ = t_ns;
+    steady_force_h_ = h;
+    return false;
+  }
+  return NsToS(t_ns - steady_since_ns_) >= config_.steady_force_still_s;
+}
+
+}  // namespace imupos::core
