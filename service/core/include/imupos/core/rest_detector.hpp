@@ -13,10 +13,6 @@
 
 namespace imupos::core {
 
-// Buffers sized by time (a detector's window, the onset history) hold samples at rates up to
-// this; above it they hold fewer seconds.
-inline constexpr double kMaxRateHz = 4000.0;
-
 class RestDetector {
  public:
   virtual ~RestDetector() = default;

@@ -9,6 +9,10 @@
 
 namespace imupos::core {
 
+// Rings sized by time (a detector's window, the onset history) hold samples at rates up to this;
+// above it they hold fewer seconds.
+inline constexpr double kMaxRateHz = 4000.0;
+
 // T: a value type whose copy does not allocate or throw (samples, vectors, quaternions).
 template <class T>
 class RingBuffer {

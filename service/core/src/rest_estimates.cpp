@@ -1,0 +1,121 @@
+#include "imupos/core/rest_estimates.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace imupos::core {
+
+RestEstimates::RestEstimates(const BiasConfig& bias, const StillnessConfig& stillness)
+    : config_(bias),
+      stillness_(stillness),
+      window_(static_cast<std::size_t>(std::max(bias.median_window, 1))) {}
+
+void RestEstimates::Reset() noexcept {
+  ForgetRest();
+  noise_ = RestNoise{};
+  bias_ = BiasEstimate{};
+  gyro_bias_sigma_rad_s_ = 0.0;
+}
+
+void RestEstimates::ForgetRest() noexcept {
+  window_.Clear();
+  BeginRest(false);
+}
+
+void RestEstimates::BeginRest(bool has_estimate) noexcept {
+  pushes_since_estimate_ = 0;
+  rest_has_estimate_ = has_estimate;
+}
+
+void RestEstimates::MeasureNoise(const RestStats& st) noexcept {
+  noise_.accel_m_s2 = std::sqrt(st.accel_std.squaredNorm() / 3.0);
+  noise_.gyro_rad_s = std::sqrt(st.gyro_std.squaredNorm() / 3.0);
+  noise_.gravity_m_s2 = st.accel_mean.norm();
+}
+
+const Eigen::Vector3d& RestEstimates::GyroCentre(const RestStats& st) const noexcept {
+  return config_.estimator == BiasEstimatorKind::kMedian ? st.gyro_median : st.gyro_clipped_mean;
+}
+
+const Eigen::Vector3d& RestEstimates::AccelCentre(const RestStats& st) const noexcept {
+  return config_.estimator == BiasEstimatorKind::kMedian ? st.accel_median : st.accel_clipped_mean;
+}
+
+void RestEstimates::Book(const RestStats& st) noexcept {
+  ++bias_.sequence;
+  bias_.valid = true;
+  bias_.sample_count = st.count;
+  bias_.window_start_ns = st.first_t_ns;
+  bias_.window_end_ns = st.last_t_ns;
+  bias_.accel_spread_m_s2 = st.accel_spread;
+  bias_.gyro_spread_rad_s = st.gyro_spread;
+}
+
+bool RestEstimates::Accept(const RestStats& st) noexcept {
+  const double ratio = config_.max_spread_ratio;
+  const double accel_limit = ratio * std::max(noise_.accel_m_s2, stillness_.accel_noise_floor_m_s2);
+  const double gyro_limit = ratio * std::max(noise_.gyro_rad_s, stillness_.gyro_noise_floor_rad_s);
+  bias_.accepted = false;
+  if (st.accel_spread.maxCoeff() > accel_limit) {
+    bias_.reject_reason = "accelerometer spread above bias.max_spread_ratio x rest noise";
+    return false;
+  }
+  if (st.gyro_spread.maxCoeff() > gyro_limit) {
+    bias_.reject_reason = "gyro spread above bias.max_spread_ratio x rest noise";
+    return false;
+  }
+  bias_.accepted = true;
+  bias_.reject_reason = "";
+  return true;
+}
+
+void RestEstimates::UseCentres(const RestStats& st, const Eigen::Quaterniond& q_nav_body) noexcept {
+  bias_.gyro_body_rad_s = GyroCentre(st);
+  gyro_bias_sigma_rad_s_ =
+      noise_.gyro_rad_s / std::sqrt(static_cast<double>(std::max(st.count, 1u)));
+  // The paper's zero bias in the nav frame: the whole rest specific force less g.
+  bias_.accel_nav_m_s2 =
+      q_nav_body * AccelCentre(st) - Eigen::Vector3d(0.0, 0.0, noise_.gravity_m_s2);
+}
+
+void RestEstimates::TakeAlignment(const RestStats& st,
+                                  const Eigen::Quaterniond& q_nav_body) noexcept {
+  Book(st);
+  bias_.accepted = true;
+  bias_.reject_reason = "";
+  bias_.gravity_m_s2 = noise_.gravity_m_s2;
+  UseCentres(st, q_nav_body);
+}
+
+bool RestEstimates::RefreshDue(double rest_age_s) const noexcept {
+  const std::size_t refresh = std::max<std::size_t>(
+      kMinRestSamples,
+      std::min<std::size_t>(static_cast<std::size_t>(config_.median_window), bias_.sample_count));
+  return rest_age_s >= stillness_.t_stop_max_s &&
+         (!rest_has_estimate_ || pushes_since_estimate_ >= refresh);
+}
+
+void RestEstimates::TakeBias(std::int64_t cutoff_ns,
+                             const Eigen::Quaterniond& q_nav_body) noexcept {
+  RestStats st;
+  if (!Stats(cutoff_ns, &st)) return;
+  pushes_since_estimate_ = 0;
+  rest_has_estimate_ = true;
+  Book(st);
+  if (Accept(st)) UseCentres(st, q_nav_body);
+}
+
+void RestEstimates::EndRest(double rest_age_s, std::int64_t onset_ns,
+                            const Eigen::Quaterniond& q_nav_body) noexcept {
+  if (rest_age_s >= stillness_.t_stop_max_s) TakeBias(onset_ns, q_nav_body);
+  window_.Clear();
+}
+
+void RestEstimates::TakeRestGravity(const RestStats& st) noexcept {
+  Book(st);
+  if (Accept(st)) {
+    bias_.accel_nav_m_s2 = Eigen::Vector3d(0.0, 0.0, st.accel_mean.norm() - noise_.gravity_m_s2);
+  }
+}
+
+}  // namespace imupos::core
