@@ -18,6 +18,7 @@ add_executable(imupos_unit_tests
   core/rest_window_test.cpp
   core/attitude_test.cpp
   core/rest_estimates_test.cpp
+  core/levelling_test.cpp
   core/estimator_test.cpp
   csv/csv_test.cpp
   support/loopback_guard_test.cpp)

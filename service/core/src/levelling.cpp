@@ -1,0 +1,59 @@
+#include "imupos/core/levelling.hpp"
+
+#include <algorithm>
+
+#include "imupos/core/attitude.hpp"
+
+namespace imupos::core {
+
+void Levelling::Reset() noexcept {
+  ForgetRest();
+  slowest_s_ = config_.relevel_max_time_constant_s;
+  tilt_drift_rate_rad_s_ = 0.0;
+  drift_rate_nav_.setZero();
+}
+
+void Levelling::ForgetRest() noexcept {
+  q_rest_entry_.setIdentity();
+  last_motion_s_ = 0.0;
+  rest_compared_ = true;
+}
+
+void Levelling::SetNoise(double accel_sigma_m_s2, double gyro_sigma_rad_s,
+                         double gravity_m_s2) noexcept {
+  slowest_s_ = config_.relevel_max_time_constant_s;
+  if (gyro_sigma_rad_s > 0.0 && gravity_m_s2 > 0.0) {
+    slowest_s_ = std::min(slowest_s_, accel_sigma_m_s2 / (gravity_m_s2 * gyro_sigma_rad_s));
+  }
+}
+
+Eigen::Quaterniond Levelling::Relevel(const Eigen::Quaterniond& q_nav_body,
+                                      const Eigen::Vector3d& f_body_m_s2, double dt_s,
+                                      double rest_age_s) const noexcept {
+  const double levelled_s = rest_age_s - config_.relevel_hold_s;
+  const Eigen::Vector3d e = TiltError(q_nav_body, f_body_m_s2);
+  const double tau = std::max(config_.relevel_time_constant_s, std::min(levelled_s, slowest_s_));
+  const double k = tau > 0.0 ? std::min(1.0, dt_s / tau) : 1.0;
+  return (RotationVectorToQuaternion(k * e) * q_nav_body).normalized();
+}
+
+void Levelling::EnterRest(const Eigen::Quaterniond& q_at_stop, double motion_s) noexcept {
+  q_rest_entry_ = q_at_stop;
+  last_motion_s_ = motion_s;
+  rest_compared_ = false;
+}
+
+void Levelling::LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept {
+  if (last_motion_s_ < kMinMotionForDriftS) return;
+  // What is left of the drift after the learned drift was removed (the yaw part is no tilt).
+  Eigen::Vector3d e = TiltError(q_rest_entry_, f_mean_body_m_s2);
+  e.z() = 0.0;
+  const double rate = e.norm() / last_motion_s_;
+  tilt_drift_rate_rad_s_ =
+      tilt_drift_rate_rad_s_ == 0.0
+          ? rate
+          : tilt_drift_rate_rad_s_ + kDriftGain * (rate - tilt_drift_rate_rad_s_);
+  if (config_.learn_motion_tilt_drift) drift_rate_nav_ += kDriftGain * e / last_motion_s_;
+}
+
+}  // namespace imupos::core
