@@ -11,6 +11,8 @@ add_library(imupos_core
   src/attitude.cpp
   src/rest_estimates.cpp
   src/levelling.cpp
+  src/strapdown.cpp
+  src/published_tilt.cpp
   src/estimator.cpp)
 add_library(imupos::core ALIAS imupos_core)
 target_include_directories(imupos_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

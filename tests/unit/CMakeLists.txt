@@ -19,6 +19,8 @@ add_executable(imupos_unit_tests
   core/attitude_test.cpp
   core/rest_estimates_test.cpp
   core/levelling_test.cpp
+  core/strapdown_test.cpp
+  core/published_tilt_test.cpp
   core/estimator_test.cpp
   csv/csv_test.cpp
   support/loopback_guard_test.cpp)
