@@ -21,6 +21,7 @@ add_executable(imupos_unit_tests
   core/levelling_test.cpp
   core/strapdown_test.cpp
   core/published_tilt_test.cpp
+  core/velocity_dedrift_test.cpp
   core/estimator_test.cpp
   csv/csv_test.cpp
   support/loopback_guard_test.cpp)
