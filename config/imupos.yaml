@@ -13,6 +13,9 @@
 # - Nothing is silently replaced: an unknown key (a typo), a value of the wrong type and a value out
 #   of its range are errors, all of them listed in one message as `key = value: rule`, and the
 #   program does not start. Numbers are plain YAML numbers (not quoted), booleans are true | false.
+# - A renamed key is still read under its old name, and the programs say so at start (use the new
+#   name); the same key under both names is an error. Renamed: bias.median_window is
+#   bias.rest_window.
 # - The effective configuration (every key, after loading) is printed with --print-config and in
 #   the service's start-up log, in the same format as this file.
 #
@@ -183,7 +186,7 @@ alignment:
   rest_s: 1.0
 
 # -------------------------------------------------------------------------------------------------
-# Bias: at each rest, the last median_window still samples (the paper's N) give the zero biases of the
+# Bias: at each rest, the last rest_window still samples (the paper's N) give the zero biases of the
 # accelerometer and the gyro, by their median (the paper) or a clipped mean (the default). At rest in one attitude, a horizontal accelerometer
 # bias cannot be told apart from a roll/pitch error; only the component along gravity is cleanly
 # observable. The bias taken in the navigation frame at rest is an "apparent acceleration" offset,
@@ -191,12 +194,14 @@ alignment:
 # error: 0.01 m/s^2 gives 0.5 m after 10 s, which is why every pose says how long it has been since
 # the last rest.
 bias:
-  # Number of most recent still samples that give the biases (the paper's N).
+  # Number of most recent still samples that give the biases, by median or clipped mean (the
+  # paper's N).
   # The paper gives no value. 4096 samples is 4 s at 1 kHz, 14 s at 286 Hz: with the clipped mean
   # it beat 2048 on both BROAD trials at 2, 3 and 5 s and on the simulated circle (the bias
   # estimate's noise), and a consumer gyro's bias hardly moves in that time; see docs/estimator.md.
+  # Formerly bias.median_window, a name still read (with a notice to use this one).
   # Unit: samples. Range: [1, 1000000].
-  median_window: 4096
+  rest_window: 4096
 
   # How a rest's samples give the biases: clipped_mean (the mean of the samples within 4 robust
   # spreads of the median) or median (the seed paper's).

@@ -318,7 +318,7 @@ paper_still() {
   done
   echo
   echo "Why the vertical circle stays above its position target. The circle is 6 s of motion after"
-  echo "a 5 s rest, of which about 4 s give the biases (\`bias.median_window\` 4096 at 1 kHz). For a"
+  echo "a 5 s rest, of which about 4 s give the biases (\`bias.rest_window\` 4096 at 1 kHz). For a"
   echo "strapdown aligned at that rest, white noise alone gives per axis, at the end of a motion of"
   echo "T seconds after a rest of R seconds (q_a, q_g: accelerometer and gyro noise densities):"
   echo "the rest's force reference, q_a/√R·T²/2; its gyro bias, g·q_g/√R·T³/6; the accelerometer"

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   config::Config cfg;
   if (!args.config.empty()) {
     const config::LoadResult loaded = config::LoadFile(args.config);
+    for (const auto& notice : loaded.notices) std::cerr << "imupos-replay: " << notice << "\n";
     if (!loaded.ok) {
       std::cerr << "imupos-replay: configuration " << args.config << " rejected:\n";
       for (const auto& e : loaded.errors) std::cerr << "  " << e << "\n";

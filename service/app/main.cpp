@@ -114,6 +114,9 @@ int main(int argc, char** argv) {
   } else {
     loaded = cfg::LoadFile(args.config_file);
   }
+  for (const std::string& notice : loaded.notices) {
+    std::fprintf(stderr, "imupos-service: %s\n", notice.c_str());
+  }
   if (!loaded.ok) {
     std::fprintf(stderr, "imupos-service: configuration %s is not valid:\n%s",
                  args.config_file.empty() ? "(defaults)" : args.config_file.c_str(),

@@ -1,6 +1,7 @@
 // Reading a configuration: YAML over the defaults, every problem listed in one pass.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -77,6 +78,7 @@ class Loader {
     result.ok = errors_.empty();
     if (result.ok) result.config = config_;
     result.errors = std::move(errors_);
+    result.notices = std::move(notices_);
     return result;
   }
 
@@ -91,7 +93,10 @@ class Loader {
       const std::string path = prefix.empty() ? name : prefix + "." + name;
       const YAML::Node& value = item.second;
       if (const detail::Entry* entry = detail::FindEntry(path)) {
-        Apply(*entry, value);
+        Apply(*entry, path, value);
+      } else if (const detail::RenamedKey* renamed = detail::FindRenamed(path)) {
+        Notice(path + " is renamed " + renamed->key + "; use the new name");
+        Apply(*detail::FindEntry(renamed->key), path, value);
       } else if (IsSection(path)) {
         if (value.IsMap()) {
           Walk(value, path);
@@ -104,13 +109,29 @@ class Loader {
     }
   }
 
-  void Apply(const detail::Entry& entry, const YAML::Node& value) {
+  void Notice(const std::string& notice) {
+    if (std::find(notices_.begin(), notices_.end(), notice) == notices_.end()) {
+      notices_.push_back(notice);
+    }
+  }
+
+  // name: the key as the text gives it (its old name, for a renamed key); messages use it.
+  void Apply(const detail::Entry& entry, const std::string& name, const YAML::Node& value) {
     const std::string& key = entry.spec.key;
-    if (!written_.emplace(key, Written(value)).second) {
-      errors_.push_back(key + ": given more than once");
+    const auto [given, first] = names_.emplace(key, name);
+    if (!first) {
+      const std::string& before = given->second;
+      if (before == name) {
+        errors_.push_back(name + ": given more than once");
+      } else {
+        const std::string& old_name = before == key ? name : before;
+        errors_.push_back(before + " and " + name + ": the same key (" + old_name +
+                          " is its old name); give only " + key);
+      }
       failed_.insert(key);
       return;
     }
+    written_.emplace(key, Written(value));
     std::optional<std::string> broken;
     if (value.IsScalar()) {
       broken = entry.parse(value.Scalar(), value.Tag() == "!", config_);
@@ -121,7 +142,7 @@ class Loader {
       broken = entry.type_rule;
     }
     if (broken) {
-      errors_.push_back(key + " = " + written_[key] + ": " + *broken);
+      errors_.push_back(name + " = " + written_[key] + ": " + *broken);
       failed_.insert(key);
     }
   }
@@ -147,6 +168,8 @@ class Loader {
   std::string source_;
   Config config_;
   std::vector<std::string> errors_;
+  std::vector<std::string> notices_;
+  std::map<std::string, std::string> names_;    // key -> the name it was given under
   std::map<std::string, std::string> written_;  // key -> value as written, for each key given
   std::set<std::string> failed_;                // keys whose value was rejected
 };

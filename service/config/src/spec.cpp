@@ -315,9 +315,9 @@ std::vector<Entry> MakeEntries() {
            "mean specific force over it."),
 
       // --- bias: taken at each rest ---
-      Integer("bias.median_window", kBias, &BiasConfig::median_window, Between(1, 1000000),
-              "samples",
-              "Number of most recent still samples that give the biases (the paper's N)."),
+      Integer("bias.rest_window", kBias, &BiasConfig::median_window, Between(1, 1000000), "samples",
+              "Number of most recent still samples that give the biases, by median or clipped "
+              "mean (the paper's N)."),
       Choice("bias.estimator", kBias, &BiasConfig::estimator,
              std::vector<std::pair<std::string, BiasEstimatorKind>>{
                  {core::ToString(BiasEstimatorKind::kClippedMean), BiasEstimatorKind::kClippedMean},
@@ -409,7 +409,26 @@ std::vector<CrossRule> MakeCrossRules() {
   };
 }
 
+std::vector<RenamedKey> MakeRenamedKeys() {
+  return {
+      // It sets the window of the clipped mean (the default) as well as the median's.
+      {"bias.median_window", "bias.rest_window"},
+  };
+}
+
 }  // namespace
+
+const std::vector<RenamedKey>& RenamedKeys() {
+  static const auto& renamed = *new std::vector<RenamedKey>(MakeRenamedKeys());
+  return renamed;
+}
+
+const RenamedKey* FindRenamed(const std::string& old_key) {
+  for (const RenamedKey& renamed : RenamedKeys()) {
+    if (renamed.old_key == old_key) return &renamed;
+  }
+  return nullptr;
+}
 
 const std::vector<CrossRule>& CrossRules() {
   static const auto& rules = *new std::vector<CrossRule>(MakeCrossRules());

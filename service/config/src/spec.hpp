@@ -37,10 +37,19 @@ struct CrossRule {
   std::function<bool(const Config& config)> holds;
 };
 
+// A key under a name it had before: still read, reported as renamed. Not in Spec().
+struct RenamedKey {
+  std::string old_key;
+  std::string key;  // in the table
+};
+
 // Every key once, in the order of the file, grouped by section.
 const std::vector<Entry>& Entries();
 const std::vector<CrossRule>& CrossRules();
+const std::vector<RenamedKey>& RenamedKeys();
 // nullptr for a key not in the table.
 const Entry* FindEntry(const std::string& key);
+// nullptr for a name that is no old name of a key.
+const RenamedKey* FindRenamed(const std::string& old_key);
 
 }  // namespace imupos::config::detail

@@ -63,10 +63,10 @@ TEST(ConfigLoad, RejectsUnknownKeyAtAnyLevel) {
 }
 
 TEST(ConfigLoad, RejectsWrongType) {
-  EXPECT_EQ(ErrorsOf("bias:\n  median_window: abc\n"),
-            Errors{"bias.median_window = abc: must be an integer"});
-  EXPECT_EQ(ErrorsOf("bias:\n  median_window: 10.5\n"),
-            Errors{"bias.median_window = 10.5: must be an integer"});
+  EXPECT_EQ(ErrorsOf("bias:\n  rest_window: abc\n"),
+            Errors{"bias.rest_window = abc: must be an integer"});
+  EXPECT_EQ(ErrorsOf("bias:\n  rest_window: 10.5\n"),
+            Errors{"bias.rest_window = 10.5: must be an integer"});
   EXPECT_EQ(ErrorsOf("stillness:\n  t_stop_max_s: one\n"),
             Errors{"stillness.t_stop_max_s = one: must be a number"});
   EXPECT_EQ(ErrorsOf("stillness:\n  t_stop_max_s:\n"),
@@ -103,7 +103,7 @@ TEST(ConfigLoad, RejectsNonFiniteNumbers) {
 TEST(ConfigLoad, AcceptsYamlNumberForms) {
   const LoadResult result = LoadString(
       "stillness:\n  threshold: +2.5e0\n  a_dot_max_m_s2: .5\n  t_stop_max_s: 2\n"
-      "bias:\n  median_window: +12\n");
+      "bias:\n  rest_window: +12\n");
   ASSERT_TRUE(result.ok) << DescribeErrors(result);
   EXPECT_EQ(result.config.estimator.stillness.threshold, 2.5);
   EXPECT_EQ(result.config.estimator.stillness.a_dot_max_m_s2, 0.5);
@@ -118,10 +118,10 @@ TEST(ConfigLoad, ReportsOutOfRangeAsKeyValueRuleAndUnit) {
             Errors{"stillness.t_stop_max_s = 0: must be > 0 s"});
   EXPECT_EQ(ErrorsOf("attitude:\n  relevel_time_constant_s: -0.5\n"),
             Errors{"attitude.relevel_time_constant_s = -0.5: must be >= 0 s"});
-  EXPECT_EQ(ErrorsOf("bias:\n  median_window: 0\n"),
-            Errors{"bias.median_window = 0: must be in [1, 1000000] samples"});
-  EXPECT_EQ(ErrorsOf("bias:\n  median_window: 99999999999999999999\n"),
-            Errors{"bias.median_window = 99999999999999999999: must be in [1, 1000000] samples"});
+  EXPECT_EQ(ErrorsOf("bias:\n  rest_window: 0\n"),
+            Errors{"bias.rest_window = 0: must be in [1, 1000000] samples"});
+  EXPECT_EQ(ErrorsOf("bias:\n  rest_window: 99999999999999999999\n"),
+            Errors{"bias.rest_window = 99999999999999999999: must be in [1, 1000000] samples"});
   EXPECT_EQ(ErrorsOf("service:\n  domain_id: 233\n"),
             Errors{"service.domain_id = 233: must be in [0, 232]"});
   EXPECT_EQ(ErrorsOf("stillness:\n  a_dot_max_m_s2: -1.5e-3\n"),
@@ -149,7 +149,7 @@ TEST(ConfigLoad, ListsEveryProblemAtOnce) {
       "  t_stop_maxx: 2\n"
       "  detector: fast\n"
       "bias:\n"
-      "  median_window: abc\n"
+      "  rest_window: abc\n"
       "gate:\n"
       "  max_gap_s: 0.05\n"  // valid: not reported
       "service:\n"
@@ -160,7 +160,7 @@ TEST(ConfigLoad, ListsEveryProblemAtOnce) {
       result.errors,
       (Errors{"stillness.t_stop_max_s = -1: must be > 0 s", "stillness.t_stop_maxx: unknown key",
               "stillness.detector = fast: must be one of statistical | paper",
-              "bias.median_window = abc: must be an integer", "extra: unknown key",
+              "bias.rest_window = abc: must be an integer", "extra: unknown key",
               "service.release_after_s = 1: must be >= service.stale_after_s (2.0 s)"}));
 }
 
@@ -175,6 +175,44 @@ TEST(ConfigLoad, RejectsKeyGivenTwice) {
             Errors{"stillness.t_stop_max_s: given more than once"});
   EXPECT_EQ(ErrorsOf("stillness:\n  t_stop_max_s: 1\nstillness.t_stop_max_s: 2\n"),
             Errors{"stillness.t_stop_max_s: given more than once"});
+}
+
+using Notices = std::vector<std::string>;
+
+TEST(ConfigLoad, ARenamedKeyIsReadUnderItsOldNameWithANotice) {
+  const LoadResult result = LoadString("bias:\n  median_window: 512\n");
+  ASSERT_TRUE(result.ok) << DescribeErrors(result);
+  EXPECT_EQ(result.config.estimator.bias.median_window, 512);
+  EXPECT_EQ(result.config, LoadString("bias:\n  rest_window: 512\n").config);
+  EXPECT_EQ(result.notices,
+            Notices{"bias.median_window is renamed bias.rest_window; use the new name"});
+  const LoadResult dotted = LoadString("bias.median_window: 512\n");
+  EXPECT_EQ(dotted.config, result.config);
+  EXPECT_EQ(dotted.notices, result.notices);
+  // Under the new name, or not at all: nothing to say.
+  EXPECT_EQ(LoadString("bias:\n  rest_window: 512\n").notices, Notices{});
+  EXPECT_EQ(LoadString("").notices, Notices{});
+}
+
+TEST(ConfigLoad, ProblemsOfARenamedKeyNameItAsWritten) {
+  EXPECT_EQ(ErrorsOf("bias:\n  median_window: abc\n"),
+            Errors{"bias.median_window = abc: must be an integer"});
+  EXPECT_EQ(ErrorsOf("bias:\n  median_window: 0\n"),
+            Errors{"bias.median_window = 0: must be in [1, 1000000] samples"});
+  EXPECT_EQ(ErrorsOf("bias:\n  median_window: 1\n  median_window: 2\n"),
+            Errors{"bias.median_window: given more than once"});
+  // The notice comes with the errors: the rename is worth knowing while fixing them.
+  EXPECT_EQ(LoadString("bias:\n  median_window: 0\n").notices.size(), 1u);
+}
+
+TEST(ConfigLoad, ARenamedKeyUnderBothNamesIsAnErrorNamingBoth) {
+  EXPECT_EQ(ErrorsOf("bias:\n  median_window: 512\n  rest_window: 1024\n"),
+            Errors{"bias.median_window and bias.rest_window: the same key (bias.median_window is "
+                   "its old name); give only bias.rest_window"});
+  EXPECT_EQ(ErrorsOf("bias:\n  rest_window: 1024\nbias.median_window: 512\n"),
+            Errors{"bias.rest_window and bias.median_window: the same key (bias.median_window is "
+                   "its old name); give only bias.rest_window"});
+  EXPECT_FALSE(LoadString("bias:\n  median_window: 512\n  rest_window: 512\n").ok);
 }
 
 TEST(ConfigLoad, ReportsSyntaxErrorWithLineAndColumn) {
@@ -197,7 +235,7 @@ TEST(ConfigLoad, RejectsRootThatIsNotAMapping) {
 
 TEST(ConfigLoad, ReadsFile) {
   const std::string path =
-      WriteTempFile("imupos_config_test_read.yaml", "bias:\n  median_window: 5\n");
+      WriteTempFile("imupos_config_test_read.yaml", "bias:\n  rest_window: 5\n");
   const LoadResult result = LoadFile(path);
   ASSERT_TRUE(result.ok) << DescribeErrors(result);
   EXPECT_EQ(result.config.estimator.bias.median_window, 5);

@@ -133,7 +133,7 @@ TEST(ConfigSpec, NamesTheMembersTheyBind) {
   // A few keys checked against the struct members themselves, by hand.
   const LoadResult result = LoadString(
       "stillness:\n  detector: paper\n  t_stop_max_s: 2.5\n  min_still_s: 0.2\n"
-      "bias:\n  median_window: 77\n"
+      "bias:\n  rest_window: 77\n"
       "attitude:\n  learn_motion_tilt_drift: false\n"
       "service:\n  log_level: debug\n  qos_profile_file: /etc/qos.xml\n  domain_id: 7\n");
   ASSERT_TRUE(result.ok) << DescribeErrors(result);
@@ -162,6 +162,19 @@ TEST(ConfigSpec, ConfigsDifferingInOneKeyAreNotEqual) {
 TEST(ConfigSpec, FormatValueOfUnknownKeyIsEmpty) {
   EXPECT_FALSE(FormatValue(Config{}, "stillness.nope").has_value());
   EXPECT_FALSE(FormatValue(Config{}, "stillness").has_value());
+}
+
+TEST(ConfigSpec, AnOldNameIsNoKeyOfItsOwn) {
+  // bias.median_window is still read (as bias.rest_window), but the table, the shipped file
+  // and ToYaml know the new name only.
+  bool has_new = false;
+  for (const KeySpec& spec : Spec()) {
+    EXPECT_NE(spec.key, "bias.median_window");
+    has_new = has_new || spec.key == "bias.rest_window";
+  }
+  EXPECT_TRUE(has_new);
+  EXPECT_EQ(FormatValue(Config{}, "bias.median_window"), std::nullopt);
+  EXPECT_EQ(ToYaml(Config{}).find("median_window"), std::string::npos);
 }
 
 }  // namespace

@@ -120,7 +120,7 @@ TEST(ConfigToYaml, WritesTheEffectiveValues) {
   config.estimator.integration.dedrift_at_stop = false;
   const std::string yaml = ToYaml(config);
   EXPECT_NE(yaml.find("  detector: paper "), std::string::npos) << yaml;
-  EXPECT_NE(yaml.find("  median_window: 4096 "), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("  rest_window: 4096 "), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("  dedrift_at_stop: false "), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("  gyro_noise_floor_rad_s: 0.0002 "), std::string::npos) << yaml;
 }

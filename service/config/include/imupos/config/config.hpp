@@ -41,6 +41,10 @@ struct LoadResult {
   bool ok = false;
   Config config;
   std::vector<std::string> errors;
+  // What loaded but should be changed, one sentence each, for the programs to print at start:
+  // a key given under its old name ("bias.median_window is renamed bias.rest_window; use the
+  // new name"). Filled whether or not the load is ok.
+  std::vector<std::string> notices;
 };
 
 // Parses YAML text / a YAML file over the defaults. Keys not given keep their defaults; unknown
@@ -48,7 +52,8 @@ struct LoadResult {
 // Every problem is listed, in document order, then the cross-key rules; when any is found, ok is
 // false and config holds the defaults (nothing half-loaded can be used by mistake). An empty
 // document gives the defaults. A key may be written nested (`stillness:` / `  t_stop_max_s: 1`)
-// or dotted at the top level (`stillness.t_stop_max_s: 1`), but only once.
+// or dotted at the top level (`stillness.t_stop_max_s: 1`), but only once. A key renamed is still
+// read under its old name, with a notice; given under both names, it is an error naming both.
 LoadResult LoadString(const std::string& yaml_text);
 LoadResult LoadFile(const std::string& path);
 

@@ -90,9 +90,10 @@ struct BiasConfig {
   // The median of a quantised signal is itself quantised (a phone gyro's step is 0.06 deg/s);
   // the mean of the samples near the median is not, and keeps the median's immunity to spikes.
   BiasEstimatorKind estimator = BiasEstimatorKind::kClippedMean;
-  // The paper's N (it gives no value): the last N still samples give the biases. 4096 is 4 s at 1
-  // kHz, 14 s at 286 Hz: long enough that the estimate's noise is small against a consumer part's
-  // bias instability, short enough to follow it.
+  // The paper's N (it gives no value): the last N still samples give the biases, by median or
+  // clipped mean (key bias.rest_window, formerly bias.median_window). 4096 is 4 s at 1 kHz, 14 s
+  // at 286 Hz: long enough that the estimate's noise is small against a consumer part's bias
+  // instability, short enough to follow it.
   std::int32_t median_window = 4096;
   // A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted.
   double max_spread_ratio = 3.0;
