@@ -27,13 +27,18 @@ double StillShare(RestDetector& d, const std::vector<ImuSample>& samples, double
   return n ? static_cast<double>(still) / static_cast<double>(n) : 0.0;
 }
 
+// Gives d the noise, gravity and gyro bias of a sensor with this noise, as the first rest would.
+void Calibrate(const test::Noise& noise, RestDetector* d) {
+  d->SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
+              (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
+  d->SetGyroBias(noise.gyro_bias_rad_s);
+}
+
 TEST(StatisticalDetector, CallsANoisyRestStillOnceCalibrated) {
   StillnessConfig c;
   WindowStatisticDetector d(c);
   test::Noise noise = test::MemsNoise();
-  d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
-             (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
-  d.SetGyroBias(noise.gyro_bias_rad_s);
+  Calibrate(noise, &d);
   const auto samples = test::RestMoveRest(400, 10, 0, 0, Eigen::Vector3d::Zero(), noise);
   EXPECT_GT(StillShare(d, samples, 1.0, 10.0), 0.99);
 }
@@ -49,9 +54,7 @@ TEST(StatisticalDetector, SlowSteadyRotationIsNotRest) {
   StillnessConfig c;
   WindowStatisticDetector d(c);
   test::Noise noise = test::MemsNoise();
-  d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
-             (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
-  d.SetGyroBias(noise.gyro_bias_rad_s);
+  Calibrate(noise, &d);
   // 1 deg/s about the vertical: gravity does not change, only the gyro shows the turn.
   const auto samples = test::RestThenSpin(400, 2, 20, 1.0 * test::kPi / 180.0, noise);
   EXPECT_LT(StillShare(d, samples, 2.2, 22.0), 0.01);
@@ -60,9 +63,7 @@ TEST(StatisticalDetector, SlowSteadyRotationIsNotRest) {
 TEST(StatisticalDetector, AMoveIsNotRest) {
   WindowStatisticDetector d(StillnessConfig{});
   test::Noise noise = test::MemsNoise();
-  d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
-             (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
-  d.SetGyroBias(noise.gyro_bias_rad_s);
+  Calibrate(noise, &d);
   const auto samples = test::RestMoveRest(400, 2, 2, 2, Eigen::Vector3d(1, 0, 0), noise);
   // The middle of a 1 m / 2 s minimum-jerk move has accelerations far above the noise except
   // right at its zero crossing (t = 3 s), which the window spans.
@@ -109,8 +110,7 @@ TEST(StatisticalDetector, ResetForgetsTheSamplesButKeepsTheNoise) {
   WindowStatisticDetector d(StillnessConfig{});
   EXPECT_DOUBLE_EQ(d.threshold(), 1.0);  // bootstrap scale until the noise is known
   test::Noise noise = test::MemsNoise();
-  d.SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s, kG);
-  d.SetGyroBias(noise.gyro_bias_rad_s);
+  Calibrate(noise, &d);
   const auto samples = test::RestMoveRest(400, 2, 0, 0, Eigen::Vector3d::Zero(), noise);
   EXPECT_GT(StillShare(d, samples, 0.5, 2.0), 0.99);
   d.Reset();
