@@ -26,38 +26,27 @@ namespace imupos::core {
 class DeviceEstimator::Impl {
  public:
   explicit Impl(const EstimatorConfig& c)
-      : config(c),
-        gate(c.gate),
-        detector(MakeRestDetector(c.stillness)),
-        gates(c.stillness, detector->force_gates_apply()),
-        estimates(c.bias, c.stillness),
-        levelling(c.attitude),
-        tilt(c.attitude),
-        strapdown(Strapdown::HistoryCapacity(detector->lag_s(), c.integration.onset_margin_s)),
-        lag_ns(static_cast<std::int64_t>(detector->lag_s() * kNsPerS)),
-        onset_margin_ns(static_cast<std::int64_t>(c.integration.onset_margin_s * kNsPerS)) {
+      : config_(c),
+        gate_(c.gate),
+        detector_(MakeRestDetector(c.stillness)),
+        gates_(c.stillness, detector_->force_gates_apply()),
+        estimates_(c.bias, c.stillness),
+        levelling_(c.attitude),
+        tilt_(c.attitude),
+        strapdown_(Strapdown::HistoryCapacity(detector_->lag_s(), c.integration.onset_margin_s)),
+        lag_ns_(static_cast<std::int64_t>(detector_->lag_s() * kNsPerS)),
+        onset_margin_ns_(static_cast<std::int64_t>(c.integration.onset_margin_s * kNsPerS)) {
     Reset();
   }
 
   void Reset() noexcept;
   StepResult Step(const ImuSample& s) noexcept;
 
-  EstimatorConfig config;
-  SampleGate gate;
-  std::unique_ptr<RestDetector> detector;
-  ForceGates gates;
-  RestEstimates estimates;
-  Levelling levelling;
-  PublishedTilt tilt;
-  Strapdown strapdown;
-  // The detector's lag and the restart margin before it, in the samples' time.
-  const std::int64_t lag_ns;
-  const std::int64_t onset_margin_ns;
-
-  SampleCounters counters;
-  PoseEstimate pose;
-  StillnessInfo still_info;
-  StepResult result;
+  const EstimatorConfig& config() const noexcept { return config_; }
+  const PoseEstimate& pose() const noexcept { return pose_; }
+  const StillnessInfo& stillness() const noexcept { return still_info_; }
+  const SampleCounters& counters() const noexcept { return counters_; }
+  const RestEstimates& estimates() const noexcept { return estimates_; }
 
  private:
   // The state machine's times (t_ns of samples).
@@ -71,7 +60,9 @@ class DeviceEstimator::Impl {
 
   // Forgets the motion and the rest (after a gap, and on Reset): unaligned again.
   void ForgetMotion() noexcept;
+  // Whether the detector, confirmed by the force gates, says rest; times the claim.
   bool UpdateRestClaim(std::int64_t t_ns) noexcept;
+  // How long rest has been claimed, on a sample that claims it.
   double RestClaimAge(std::int64_t t_ns) const noexcept {
     return NsToS(t_ns - times_.rest_claimed_since_ns);
   }
@@ -85,17 +76,34 @@ class DeviceEstimator::Impl {
   void EnterStill(std::int64_t t_ns) noexcept;
   void CompareRest(std::int64_t t_ns) noexcept;
   StrapdownModel Model() const noexcept {
-    return StrapdownModel{estimates.bias().gyro_body_rad_s, estimates.ReferenceForceNav(),
-                          levelling.drift_rate_nav_rad_s()};
+    return StrapdownModel{estimates_.bias().gyro_body_rad_s, estimates_.ReferenceForceNav(),
+                          levelling_.drift_rate_nav_rad_s()};
   }
   // A moving step of the strapdown, followed by the published tilt.
   void MovingStep(const ImuSample& s, double dt_s) noexcept;
   void FollowTilt(const StrapdownStep& step, double dt_s, const StrapdownModel& model) noexcept {
-    tilt.Update(
+    tilt_.Update(
         step.f_nav_m_s2, step.w_body_rad_s, dt_s, model.reference_force_nav_m_s2,
-        TiltDriftEvidence{estimates.gyro_bias_sigma_rad_s(), levelling.tilt_drift_rate_rad_s()});
+        TiltDriftEvidence{estimates_.gyro_bias_sigma_rad_s(), levelling_.tilt_drift_rate_rad_s()});
   }
   void Publish(std::int64_t t_ns) noexcept;
+
+  EstimatorConfig config_;
+  SampleGate gate_;
+  std::unique_ptr<RestDetector> detector_;
+  ForceGates gates_;
+  RestEstimates estimates_;
+  Levelling levelling_;
+  PublishedTilt tilt_;
+  Strapdown strapdown_;  // sized by the detector's lag: after detector_
+  // The detector's lag and the restart margin before it, in the samples' time.
+  const std::int64_t lag_ns_;
+  const std::int64_t onset_margin_ns_;
+
+  SampleCounters counters_;
+  PoseEstimate pose_;
+  StillnessInfo still_info_;
+  StepResult result_;
 
   MotionState state_ = MotionState::kUnaligned;
   bool ever_aligned_ = false;  // a re-alignment after a gap keeps heading and position
@@ -103,31 +111,31 @@ class DeviceEstimator::Impl {
 };
 
 void DeviceEstimator::Impl::Reset() noexcept {
-  gate.Reset();
-  estimates.Reset();
-  levelling.Reset();
-  strapdown.Reset();
-  counters = SampleCounters{};
-  pose = PoseEstimate{};
-  still_info = StillnessInfo{};
+  gate_.Reset();
+  estimates_.Reset();
+  levelling_.Reset();
+  strapdown_.Reset();
+  counters_ = SampleCounters{};
+  pose_ = PoseEstimate{};
+  still_info_ = StillnessInfo{};
   ever_aligned_ = false;
   ForgetMotion();
 }
 
 void DeviceEstimator::Impl::ForgetMotion() noexcept {
-  detector->Reset();
-  gates.Reset();
-  estimates.ForgetRest();
-  levelling.ForgetRest();
-  strapdown.ForgetMotion();
-  tilt.Reset();
+  detector_->Reset();
+  gates_.Reset();
+  estimates_.ForgetRest();
+  levelling_.ForgetRest();
+  strapdown_.ForgetMotion();
+  tilt_.Reset();
   state_ = MotionState::kUnaligned;
   times_ = Times{};
 }
 
 bool DeviceEstimator::Impl::UpdateRestClaim(std::int64_t t_ns) noexcept {
-  const bool claimed = gates.Confirm(*detector, state_, t_ns, times_.last_zupt_ns,
-                                     strapdown.attitude(), estimates.noise().gravity_m_s2);
+  const bool claimed = gates_.Confirm(*detector_, state_, t_ns, times_.last_zupt_ns,
+                                      strapdown_.attitude(), estimates_.noise().gravity_m_s2);
   if (!claimed) {
     times_.rest_claimed_since_ns = -1;
   } else if (times_.rest_claimed_since_ns < 0) {
@@ -138,13 +146,13 @@ bool DeviceEstimator::Impl::UpdateRestClaim(std::int64_t t_ns) noexcept {
 
 void DeviceEstimator::Impl::StepUnaligned(const ImuSample& s, bool rest_claimed) noexcept {
   if (!rest_claimed) {
-    estimates.ClearWindow();
+    estimates_.ClearWindow();
     return;
   }
-  estimates.Add(s);
-  if (RestClaimAge(s.t_ns) >= std::max(config.alignment.rest_s, config.stillness.min_still_s)) {
+  estimates_.Add(s);
+  if (RestClaimAge(s.t_ns) >= std::max(config_.alignment.rest_s, config_.stillness.min_still_s)) {
     RestStats st;
-    if (estimates.Stats(s.t_ns, &st)) Align(st, s.t_ns);
+    if (estimates_.Stats(s.t_ns, &st)) Align(st, s.t_ns);
   }
 }
 
@@ -155,25 +163,25 @@ void DeviceEstimator::Impl::StepStill(const ImuSample& s, double dt_s, bool rest
     return;
   }
   // Zero-velocity update: velocity zero, position held, attitude by gyro plus re-levelling.
-  strapdown.HoldStill(s, dt_s, estimates.bias().gyro_body_rad_s);
+  strapdown_.HoldStill(s, dt_s, estimates_.bias().gyro_body_rad_s);
   const double still_s = NsToS(s.t_ns - times_.rest_start_ns);
-  if (levelling.Relevels(still_s)) {
-    strapdown.SetAttitude(
-        levelling.Relevel(strapdown.attitude(), detector->mean_accel(), dt_s, still_s));
+  if (levelling_.Relevels(still_s)) {
+    strapdown_.SetAttitude(
+        levelling_.Relevel(strapdown_.attitude(), detector_->mean_accel(), dt_s, still_s));
   }
-  estimates.Add(s);
-  gates.AddRestForce(s.accel_m_s2);
-  if (levelling.ComparisonDue(still_s) && estimates.window().size() >= kMinRestSamples) {
+  estimates_.Add(s);
+  gates_.AddRestForce(s.accel_m_s2);
+  if (levelling_.ComparisonDue(still_s) && estimates_.window().size() >= kMinRestSamples) {
     CompareRest(s.t_ns);
   }
-  if (estimates.RefreshDue(still_s)) estimates.TakeBias(s.t_ns - lag_ns, strapdown.attitude());
+  if (estimates_.RefreshDue(still_s)) estimates_.TakeBias(s.t_ns - lag_ns_, strapdown_.attitude());
 }
 
 void DeviceEstimator::Impl::StepMoving(const ImuSample& s, double dt_s,
                                        bool rest_claimed) noexcept {
   MovingStep(s, dt_s);
-  const StillnessConfig& c = config.stillness;
-  const double dwell_s = strapdown.velocity().norm() > c.fast_speed_m_s
+  const StillnessConfig& c = config_.stillness;
+  const double dwell_s = strapdown_.velocity().norm() > c.fast_speed_m_s
                              ? std::max(c.min_still_s, c.fast_min_still_s)
                              : c.min_still_s;
   if (rest_claimed && RestClaimAge(s.t_ns) >= dwell_s) EnterStill(s.t_ns);
@@ -182,20 +190,20 @@ void DeviceEstimator::Impl::StepMoving(const ImuSample& s, double dt_s,
 void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexcept {
   const bool first = !ever_aligned_;
   if (first) {
-    estimates.MeasureNoise(st);
-    const RestNoise& n = estimates.noise();
-    levelling.SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2);
-    detector->SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2,
-                       estimates.window().GyroBlockMeanStd(
-                           static_cast<std::int64_t>(config.stillness.window_s * kNsPerS)));
+    estimates_.MeasureNoise(st);
+    const RestNoise& n = estimates_.noise();
+    levelling_.SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2);
+    detector_->SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2,
+                        estimates_.window().GyroBlockMeanStd(
+                            static_cast<std::int64_t>(config_.stillness.window_s * kNsPerS)));
   } else {
-    ++counters.realignments;
+    ++counters_.realignments;
   }
-  strapdown.Align(st.accel_mean, first);
+  strapdown_.Align(st.accel_mean, first);
   ever_aligned_ = true;
-  estimates.TakeAlignment(st, strapdown.attitude());
+  estimates_.TakeAlignment(st, strapdown_.attitude());
   EnterRest(t_ns, st.first_t_ns, true);
-  result.aligned_now = true;
+  result_.aligned_now = true;
 }
 
 void DeviceEstimator::Impl::EnterRest(std::int64_t t_ns, std::int64_t rest_start_ns,
@@ -204,102 +212,102 @@ void DeviceEstimator::Impl::EnterRest(std::int64_t t_ns, std::int64_t rest_start
   times_.state_since_ns = t_ns;
   times_.rest_start_ns = rest_start_ns;
   times_.last_zupt_ns = t_ns;
-  strapdown.Stop();
-  estimates.BeginRest(has_estimate);
-  gates.BeginRest();
+  strapdown_.Stop();
+  estimates_.BeginRest(has_estimate);
+  gates_.BeginRest();
 }
 
 void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
   // The window test saw no motion before one lag ago, which bounds the bias cut-off. A smooth
   // start (acceleration rising from zero) has moved the device a little before that: the
   // integration restarts a margin earlier, where extra rest samples cost only their noise.
-  const std::int64_t onset_ns = t_ns - lag_ns;
-  const std::int64_t restart_ns = onset_ns - onset_margin_ns;
+  const std::int64_t onset_ns = t_ns - lag_ns_;
+  const std::int64_t restart_ns = onset_ns - onset_margin_ns_;
   // The attitude at the restart: re-levelling during the detector lag already followed the
   // motion's acceleration, so the current one would turn part of it into a tilt and a bias.
-  const std::size_t first = strapdown.Rewind(restart_ns);
-  estimates.EndRest(NsToS(t_ns - times_.rest_start_ns), onset_ns, strapdown.attitude());
+  const std::size_t first = strapdown_.Rewind(restart_ns);
+  estimates_.EndRest(NsToS(t_ns - times_.rest_start_ns), onset_ns, strapdown_.attitude());
   // Re-integrate the recent samples that may already be motion, from the attitude before them.
   const StrapdownModel model = Model();
-  tilt.Restart(model.reference_force_nav_m_s2);
-  strapdown.Reintegrate(first, model, [this, &model](const StrapdownStep& step, double dt_s) {
+  tilt_.Restart(model.reference_force_nav_m_s2);
+  strapdown_.Reintegrate(first, model, [this, &model](const StrapdownStep& step, double dt_s) {
     FollowTilt(step, dt_s, model);
   });
   times_.motion_start_ns = std::min(restart_ns, t_ns);
   times_.last_zupt_ns = times_.motion_start_ns;
   state_ = MotionState::kMoving;
   times_.state_since_ns = t_ns;
-  ++still_info.transitions;
-  result.state_changed = true;
+  ++still_info_.transitions;
+  result_.state_changed = true;
 }
 
 void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
   // The motion ended about one detector lag before the test first said rest.
   const std::int64_t stop_ns =
-      std::max(times_.motion_start_ns, times_.rest_claimed_since_ns - lag_ns);
+      std::max(times_.motion_start_ns, times_.rest_claimed_since_ns - lag_ns_);
   const double motion_s = NsToS(stop_ns - times_.motion_start_ns);
-  if (config.integration.dedrift_at_stop) {
-    strapdown.RemovePositionError(
-        VelocityDriftPositionError(strapdown.velocity(), motion_s, NsToS(t_ns - stop_ns)));
+  if (config_.integration.dedrift_at_stop) {
+    strapdown_.RemovePositionError(
+        VelocityDriftPositionError(strapdown_.velocity(), motion_s, NsToS(t_ns - stop_ns)));
   }
   // The tilt the motion left is measured once the rest's mean is good (CompareRest).
-  levelling.EnterRest(strapdown.attitude(), motion_s);
+  levelling_.EnterRest(strapdown_.attitude(), motion_s);
   EnterRest(t_ns, t_ns, false);
-  ++still_info.transitions;
-  result.state_changed = true;
+  ++still_info_.transitions;
+  result_.state_changed = true;
 }
 
 void DeviceEstimator::Impl::CompareRest(std::int64_t t_ns) noexcept {
-  levelling.MarkCompared();
+  levelling_.MarkCompared();
   RestStats st;
-  if (!estimates.Stats(t_ns, &st)) return;
-  levelling.LearnTiltDrift(st.accel_mean);
-  estimates.TakeRestGravity(st);
+  if (!estimates_.Stats(t_ns, &st)) return;
+  levelling_.LearnTiltDrift(st.accel_mean);
+  estimates_.TakeRestGravity(st);
 }
 
 void DeviceEstimator::Impl::MovingStep(const ImuSample& s, double dt_s) noexcept {
   const StrapdownModel model = Model();
-  FollowTilt(strapdown.Integrate(s, dt_s, model), dt_s, model);
+  FollowTilt(strapdown_.Integrate(s, dt_s, model), dt_s, model);
 }
 
 void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
-  pose.t_ns = t_ns;
-  pose.valid = state_ != MotionState::kUnaligned;
-  pose.p_nav_m = strapdown.position();
-  pose.v_nav_m_s = strapdown.velocity();
-  pose.still =
-      state_ == MotionState::kStill || (state_ == MotionState::kUnaligned && detector->still());
-  pose.time_since_zupt_s = state_ == MotionState::kStill ? 0.0 : NsToS(t_ns - times_.last_zupt_ns);
-  pose.q_nav_body =
-      state_ == MotionState::kMoving ? tilt.Apply(strapdown.attitude()) : strapdown.attitude();
-  still_info.state = state_;
-  still_info.still = pose.still;
-  still_info.statistic = detector->statistic();
-  still_info.threshold = detector->threshold();
-  still_info.time_in_state_s = NsToS(t_ns - times_.state_since_ns);
+  pose_.t_ns = t_ns;
+  pose_.valid = state_ != MotionState::kUnaligned;
+  pose_.p_nav_m = strapdown_.position();
+  pose_.v_nav_m_s = strapdown_.velocity();
+  pose_.still =
+      state_ == MotionState::kStill || (state_ == MotionState::kUnaligned && detector_->still());
+  pose_.time_since_zupt_s = state_ == MotionState::kStill ? 0.0 : NsToS(t_ns - times_.last_zupt_ns);
+  pose_.q_nav_body =
+      state_ == MotionState::kMoving ? tilt_.Apply(strapdown_.attitude()) : strapdown_.attitude();
+  still_info_.state = state_;
+  still_info_.still = pose_.still;
+  still_info_.statistic = detector_->statistic();
+  still_info_.threshold = detector_->threshold();
+  still_info_.time_in_state_s = NsToS(t_ns - times_.state_since_ns);
 }
 
 StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
-  result = StepResult{};
-  ++counters.received;
-  const GateDecision d = gate.Check(s);
-  result.verdict = d.verdict;
+  result_ = StepResult{};
+  ++counters_.received;
+  const GateDecision d = gate_.Check(s);
+  result_.verdict = d.verdict;
   if (d.verdict != SampleVerdict::kAccepted) {
-    ++counters.rejected[static_cast<std::size_t>(d.verdict)];
-    return result;
+    ++counters_.rejected[static_cast<std::size_t>(d.verdict)];
+    return result_;
   }
-  ++counters.accepted;
+  ++counters_.accepted;
   if (d.gap) {
     // The integration cannot bridge the gap: forget the motion state, re-align at the next rest.
-    ++counters.gaps;
-    result.gap = true;
+    ++counters_.gaps;
+    result_.gap = true;
     ForgetMotion();
   }
   if (d.first || d.gap) times_.state_since_ns = s.t_ns;
   const double dt = d.first || d.gap ? 0.0 : d.dt_s;
-  const std::uint64_t bias_sequence = estimates.bias().sequence;
-  strapdown.BeginSample(s);
-  detector->Update(s);
+  const std::uint64_t bias_sequence = estimates_.bias().sequence;
+  strapdown_.BeginSample(s);
+  detector_->Update(s);
   const bool rest_claimed = UpdateRestClaim(s.t_ns);
   switch (state_) {
     case MotionState::kUnaligned:
@@ -312,14 +320,14 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
       StepMoving(s, dt, rest_claimed);
       break;
   }
-  if (estimates.bias().sequence != bias_sequence) {
+  if (estimates_.bias().sequence != bias_sequence) {
     // A new estimate was booked; the detector judges the gyro against the bias in use.
-    result.bias_updated = true;
-    detector->SetGyroBias(estimates.bias().gyro_body_rad_s);
+    result_.bias_updated = true;
+    detector_->SetGyroBias(estimates_.bias().gyro_body_rad_s);
   }
-  strapdown.EndSample(s, dt);
+  strapdown_.EndSample(s, dt);
   Publish(s.t_ns);
-  return result;
+  return result_;
 }
 
 DeviceEstimator::DeviceEstimator(const EstimatorConfig& config)
@@ -330,16 +338,16 @@ DeviceEstimator& DeviceEstimator::operator=(DeviceEstimator&&) noexcept = defaul
 
 StepResult DeviceEstimator::Step(const ImuSample& sample) noexcept { return impl_->Step(sample); }
 void DeviceEstimator::Reset() noexcept { impl_->Reset(); }
-const PoseEstimate& DeviceEstimator::pose() const noexcept { return impl_->pose; }
-const BiasEstimate& DeviceEstimator::bias() const noexcept { return impl_->estimates.bias(); }
-const StillnessInfo& DeviceEstimator::stillness() const noexcept { return impl_->still_info; }
-const SampleCounters& DeviceEstimator::counters() const noexcept { return impl_->counters; }
-const EstimatorConfig& DeviceEstimator::config() const noexcept { return impl_->config; }
+const PoseEstimate& DeviceEstimator::pose() const noexcept { return impl_->pose(); }
+const BiasEstimate& DeviceEstimator::bias() const noexcept { return impl_->estimates().bias(); }
+const StillnessInfo& DeviceEstimator::stillness() const noexcept { return impl_->stillness(); }
+const SampleCounters& DeviceEstimator::counters() const noexcept { return impl_->counters(); }
+const EstimatorConfig& DeviceEstimator::config() const noexcept { return impl_->config(); }
 double DeviceEstimator::accel_noise_m_s2() const noexcept {
-  return impl_->estimates.noise().accel_m_s2;
+  return impl_->estimates().noise().accel_m_s2;
 }
 double DeviceEstimator::gyro_noise_rad_s() const noexcept {
-  return impl_->estimates.noise().gyro_rad_s;
+  return impl_->estimates().noise().gyro_rad_s;
 }
 
 }  // namespace imupos::core
