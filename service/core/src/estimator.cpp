@@ -22,10 +22,14 @@
 #include "imupos/core/velocity_dedrift.hpp"
 
 namespace imupos::core {
+namespace {
 
-class DeviceEstimator::Impl {
+// The state machine lives in this file only (internal linkage), so that the compiler may fold each
+// of its steps, most called from one place, into Step as one function: the per-sample cost stays
+// that of the single function it replaced.
+class StateMachine {
  public:
-  explicit Impl(const EstimatorConfig& c)
+  explicit StateMachine(const EstimatorConfig& c)
       : config_(c),
         gate_(c.gate),
         detector_(MakeRestDetector(c.stillness)),
@@ -110,7 +114,7 @@ class DeviceEstimator::Impl {
   Times times_;
 };
 
-void DeviceEstimator::Impl::Reset() noexcept {
+void StateMachine::Reset() noexcept {
   gate_.Reset();
   estimates_.Reset();
   levelling_.Reset();
@@ -122,7 +126,7 @@ void DeviceEstimator::Impl::Reset() noexcept {
   ForgetMotion();
 }
 
-void DeviceEstimator::Impl::ForgetMotion() noexcept {
+void StateMachine::ForgetMotion() noexcept {
   detector_->Reset();
   gates_.Reset();
   estimates_.ForgetRest();
@@ -133,7 +137,7 @@ void DeviceEstimator::Impl::ForgetMotion() noexcept {
   times_ = Times{};
 }
 
-bool DeviceEstimator::Impl::UpdateRestClaim(std::int64_t t_ns) noexcept {
+bool StateMachine::UpdateRestClaim(std::int64_t t_ns) noexcept {
   const bool claimed = gates_.Confirm(*detector_, state_, t_ns, times_.last_zupt_ns,
                                       strapdown_.attitude(), estimates_.noise().gravity_m_s2);
   if (!claimed) {
@@ -144,7 +148,7 @@ bool DeviceEstimator::Impl::UpdateRestClaim(std::int64_t t_ns) noexcept {
   return claimed;
 }
 
-void DeviceEstimator::Impl::StepUnaligned(const ImuSample& s, bool rest_claimed) noexcept {
+void StateMachine::StepUnaligned(const ImuSample& s, bool rest_claimed) noexcept {
   if (!rest_claimed) {
     estimates_.ClearWindow();
     return;
@@ -156,7 +160,7 @@ void DeviceEstimator::Impl::StepUnaligned(const ImuSample& s, bool rest_claimed)
   }
 }
 
-void DeviceEstimator::Impl::StepStill(const ImuSample& s, double dt_s, bool rest_claimed) noexcept {
+void StateMachine::StepStill(const ImuSample& s, double dt_s, bool rest_claimed) noexcept {
   if (!rest_claimed) {
     StartMotion(s.t_ns);  // re-integrates the history, this sample included below
     MovingStep(s, dt_s);
@@ -177,8 +181,7 @@ void DeviceEstimator::Impl::StepStill(const ImuSample& s, double dt_s, bool rest
   if (estimates_.RefreshDue(still_s)) estimates_.TakeBias(s.t_ns - lag_ns_, strapdown_.attitude());
 }
 
-void DeviceEstimator::Impl::StepMoving(const ImuSample& s, double dt_s,
-                                       bool rest_claimed) noexcept {
+void StateMachine::StepMoving(const ImuSample& s, double dt_s, bool rest_claimed) noexcept {
   MovingStep(s, dt_s);
   const StillnessConfig& c = config_.stillness;
   const double dwell_s = strapdown_.velocity().norm() > c.fast_speed_m_s
@@ -187,7 +190,7 @@ void DeviceEstimator::Impl::StepMoving(const ImuSample& s, double dt_s,
   if (rest_claimed && RestClaimAge(s.t_ns) >= dwell_s) EnterStill(s.t_ns);
 }
 
-void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexcept {
+void StateMachine::Align(const RestStats& st, std::int64_t t_ns) noexcept {
   const bool first = !ever_aligned_;
   if (first) {
     estimates_.MeasureNoise(st);
@@ -206,8 +209,8 @@ void DeviceEstimator::Impl::Align(const RestStats& st, std::int64_t t_ns) noexce
   result_.aligned_now = true;
 }
 
-void DeviceEstimator::Impl::EnterRest(std::int64_t t_ns, std::int64_t rest_start_ns,
-                                      bool has_estimate) noexcept {
+void StateMachine::EnterRest(std::int64_t t_ns, std::int64_t rest_start_ns,
+                             bool has_estimate) noexcept {
   state_ = MotionState::kStill;
   times_.state_since_ns = t_ns;
   times_.rest_start_ns = rest_start_ns;
@@ -217,7 +220,7 @@ void DeviceEstimator::Impl::EnterRest(std::int64_t t_ns, std::int64_t rest_start
   gates_.BeginRest();
 }
 
-void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
+void StateMachine::StartMotion(std::int64_t t_ns) noexcept {
   // The window test saw no motion before one lag ago, which bounds the bias cut-off. A smooth
   // start (acceleration rising from zero) has moved the device a little before that: the
   // integration restarts a margin earlier, where extra rest samples cost only their noise.
@@ -241,7 +244,7 @@ void DeviceEstimator::Impl::StartMotion(std::int64_t t_ns) noexcept {
   result_.state_changed = true;
 }
 
-void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
+void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
   // The motion ended about one detector lag before the test first said rest.
   const std::int64_t stop_ns =
       std::max(times_.motion_start_ns, times_.rest_claimed_since_ns - lag_ns_);
@@ -257,7 +260,7 @@ void DeviceEstimator::Impl::EnterStill(std::int64_t t_ns) noexcept {
   result_.state_changed = true;
 }
 
-void DeviceEstimator::Impl::CompareRest(std::int64_t t_ns) noexcept {
+void StateMachine::CompareRest(std::int64_t t_ns) noexcept {
   levelling_.MarkCompared();
   RestStats st;
   if (!estimates_.Stats(t_ns, &st)) return;
@@ -265,12 +268,12 @@ void DeviceEstimator::Impl::CompareRest(std::int64_t t_ns) noexcept {
   estimates_.TakeRestGravity(st);
 }
 
-void DeviceEstimator::Impl::MovingStep(const ImuSample& s, double dt_s) noexcept {
+void StateMachine::MovingStep(const ImuSample& s, double dt_s) noexcept {
   const StrapdownModel model = Model();
   FollowTilt(strapdown_.Integrate(s, dt_s, model), dt_s, model);
 }
 
-void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
+void StateMachine::Publish(std::int64_t t_ns) noexcept {
   pose_.t_ns = t_ns;
   pose_.valid = state_ != MotionState::kUnaligned;
   pose_.p_nav_m = strapdown_.position();
@@ -287,7 +290,7 @@ void DeviceEstimator::Impl::Publish(std::int64_t t_ns) noexcept {
   still_info_.time_in_state_s = NsToS(t_ns - times_.state_since_ns);
 }
 
-StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
+StepResult StateMachine::Step(const ImuSample& s) noexcept {
   result_ = StepResult{};
   ++counters_.received;
   const GateDecision d = gate_.Check(s);
@@ -329,6 +332,13 @@ StepResult DeviceEstimator::Impl::Step(const ImuSample& s) noexcept {
   Publish(s.t_ns);
   return result_;
 }
+
+}  // namespace
+
+class DeviceEstimator::Impl : public StateMachine {
+ public:
+  using StateMachine::StateMachine;
+};
 
 DeviceEstimator::DeviceEstimator(const EstimatorConfig& config)
     : impl_(std::make_unique<Impl>(config)) {}

@@ -8,19 +8,10 @@ void ForceGates::Reset() noexcept {
   steady_force_h_.setZero();
 }
 
-bool ForceGates::Confirm(const RestDetector& detector, MotionState state, std::int64_t t_ns,
-                         std::int64_t last_zupt_ns, const Eigen::Quaterniond& q_nav_body,
-                         double gravity_m_s2) noexcept {
-  if (!detector.still()) return false;
-  return NoSustainedAcceleration(detector, state, t_ns, last_zupt_ns, q_nav_body, gravity_m_s2) ||
-         SteadyForce(detector, state, t_ns, q_nav_body);
-}
-
 bool ForceGates::NoSustainedAcceleration(const RestDetector& detector, MotionState state,
                                          std::int64_t t_ns, std::int64_t last_zupt_ns,
                                          const Eigen::Quaterniond& q_nav_body,
                                          double gravity_m_s2) const noexcept {
-  if (!enabled_ || state == MotionState::kUnaligned) return true;
   if (state == MotionState::kStill) {
     // At rest, compare with the rest's own mean force: a push shows as a change, while a tilt
     // error left by the last motion (being re-levelled) cancels out.
@@ -40,7 +31,7 @@ bool ForceGates::NoSustainedAcceleration(const RestDetector& detector, MotionSta
 
 bool ForceGates::SteadyForce(const RestDetector& detector, MotionState state, std::int64_t t_ns,
                              const Eigen::Quaterniond& q_nav_body) noexcept {
-  if (state != MotionState::kMoving || !detector.still() || !enabled_) {
+  if (state != MotionState::kMoving) {
     steady_since_ns_ = -1;
     return false;
   }

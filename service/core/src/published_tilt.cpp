@@ -7,13 +7,6 @@
 
 namespace imupos::core {
 
-double PublishedTilt::MaxTiltDriftRate(const Eigen::Vector3d& w_body_rad_s,
-                                       const TiltDriftEvidence& evidence) const noexcept {
-  const double model =
-      evidence.gyro_bias_sigma_rad_s + config_.gyro_rate_error_fraction * w_body_rad_s.norm();
-  return std::max({config_.tilt_correction_max_rate_rad_s, model, evidence.measured_rate_rad_s});
-}
-
 void PublishedTilt::Update(const Eigen::Vector3d& f_nav_m_s2, const Eigen::Vector3d& w_body_rad_s,
                            double dt_s, const Eigen::Vector3d& reference_force_nav_m_s2,
                            const TiltDriftEvidence& evidence) noexcept {

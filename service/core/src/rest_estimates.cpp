@@ -87,14 +87,6 @@ void RestEstimates::TakeAlignment(const RestStats& st,
   UseCentres(st, q_nav_body);
 }
 
-bool RestEstimates::RefreshDue(double rest_age_s) const noexcept {
-  const std::size_t refresh = std::max<std::size_t>(
-      kMinRestSamples,
-      std::min<std::size_t>(static_cast<std::size_t>(config_.median_window), bias_.sample_count));
-  return rest_age_s >= stillness_.t_stop_max_s &&
-         (!rest_has_estimate_ || pushes_since_estimate_ >= refresh);
-}
-
 void RestEstimates::TakeBias(std::int64_t cutoff_ns,
                              const Eigen::Quaterniond& q_nav_body) noexcept {
   RestStats st;

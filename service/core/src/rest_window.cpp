@@ -18,10 +18,8 @@ double RestWindow::MedianOf(std::size_t n) noexcept {
   return m;
 }
 
-RestWindow::Channel RestWindow::Describe(std::size_t n) noexcept {
+RestWindow::Channel RestWindow::Describe(std::size_t n, double sum) noexcept {
   Channel c;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += column_[i];
   c.mean = sum / static_cast<double>(n);
   double ss = 0.0;
   for (std::size_t i = 0; i < n; ++i) ss += (column_[i] - c.mean) * (column_[i] - c.mean);
@@ -57,11 +55,13 @@ bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
   s.last_t_ns = samples_[n - 1].t_ns;
   for (int channel = 0; channel < 6; ++channel) {
     const int axis = channel % 3;
+    double sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const ImuSample& e = samples_[i];
       column_[i] = channel < 3 ? e.accel_m_s2[axis] : e.gyro_rad_s[axis];
+      sum += column_[i];
     }
-    const Channel c = Describe(n);
+    const Channel c = Describe(n, sum);
     if (channel < 3) {
       s.accel_median[axis] = c.median;
       s.accel_clipped_mean[axis] = c.clipped_mean;

@@ -22,17 +22,6 @@ void Strapdown::ForgetMotion() noexcept {
   history_.Clear();
 }
 
-void Strapdown::BeginSample(const ImuSample& s) noexcept {
-  if (!have_prev_) w_prev_ = s.gyro_rad_s;
-  q_before_ = q_;
-}
-
-void Strapdown::EndSample(const ImuSample& s, double dt_s) noexcept {
-  history_.PushBack(Recorded{s, dt_s, q_before_});
-  w_prev_ = s.gyro_rad_s;
-  have_prev_ = true;
-}
-
 StrapdownStep Strapdown::Integrate(const ImuSample& s, double dt_s,
                                    const StrapdownModel& model) noexcept {
   const Eigen::Vector3d w_mid = 0.5 * (w_prev_ + s.gyro_rad_s) - model.gyro_bias_rad_s;
@@ -47,11 +36,6 @@ StrapdownStep Strapdown::Integrate(const ImuSample& s, double dt_s,
   v_ = v_new;
   a_prev_ = a;
   return StrapdownStep{f_nav, w_mid};
-}
-
-void Strapdown::HoldStill(const ImuSample& s, double dt_s,
-                          const Eigen::Vector3d& gyro_bias_rad_s) noexcept {
-  q_ = PropagateBodyRate(q_, 0.5 * (w_prev_ + s.gyro_rad_s) - gyro_bias_rad_s, dt_s);
 }
 
 void Strapdown::Align(const Eigen::Vector3d& f_mean_body_m_s2, bool first) noexcept {

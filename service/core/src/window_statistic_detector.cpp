@@ -56,7 +56,7 @@ void WindowStatisticDetector::Resum() noexcept {
   since_resum_ = 0;
 }
 
-void WindowStatisticDetector::Slide(const ImuSample& s) noexcept {
+void WindowStatisticDetector::Update(const ImuSample& s) noexcept {
   const std::int64_t window_ns = static_cast<std::int64_t>(config_.window_s * kNsPerS);
   // Drop what has left the window (and the oldest when the ring is full).
   while (!window_.empty()) {
@@ -74,10 +74,7 @@ void WindowStatisticDetector::Slide(const ImuSample& s) noexcept {
   sum_aa_ += s.accel_m_s2.squaredNorm();
   sum_ww_ += s.gyro_rad_s.squaredNorm();
   if (++since_resum_ >= window_.capacity()) Resum();
-}
 
-void WindowStatisticDetector::Update(const ImuSample& s) noexcept {
-  Slide(s);
   const double n = static_cast<double>(window_.size());
   const double span_s = NsToS(s.t_ns - window_.front().t_ns);
   // Too little of the window seen (start, or after a reset): no verdict yet.

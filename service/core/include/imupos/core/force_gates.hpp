@@ -47,9 +47,16 @@ class ForceGates {
   // last_zupt_ns: the last zero-velocity update; gravity_m_s2: |g| measured at the first rest.
   bool Confirm(const RestDetector& detector, MotionState state, std::int64_t t_ns,
                std::int64_t last_zupt_ns, const Eigen::Quaterniond& q_nav_body,
-               double gravity_m_s2) noexcept;
+               double gravity_m_s2) noexcept {
+    if (!detector.still()) return false;
+    if (!enabled_ || state == MotionState::kUnaligned) return true;
+    return NoSustainedAcceleration(detector, state, t_ns, last_zupt_ns, q_nav_body, gravity_m_s2) ||
+           SteadyForce(detector, state, t_ns, q_nav_body);
+  }
 
  private:
+  // Both for an aligned device whose detector says still, with the gates enabled; SteadyForce
+  // only where the first gate fails.
   bool NoSustainedAcceleration(const RestDetector& detector, MotionState state, std::int64_t t_ns,
                                std::int64_t last_zupt_ns, const Eigen::Quaterniond& q_nav_body,
                                double gravity_m_s2) const noexcept;

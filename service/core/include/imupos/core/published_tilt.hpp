@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 
 #include "imupos/core/estimator_config.hpp"
 
@@ -37,7 +38,11 @@ class PublishedTilt {
   // rate (attitude.gyro_rate_error_fraction), or the measured drift if larger, or the floor
   // attitude.tilt_correction_max_rate_rad_s.
   double MaxTiltDriftRate(const Eigen::Vector3d& w_body_rad_s,
-                          const TiltDriftEvidence& evidence) const noexcept;
+                          const TiltDriftEvidence& evidence) const noexcept {
+    const double model =
+        evidence.gyro_bias_sigma_rad_s + config_.gyro_rate_error_fraction * w_body_rad_s.norm();
+    return std::max({config_.tilt_correction_max_rate_rad_s, model, evidence.measured_rate_rad_s});
+  }
 
   // One moving step: f_nav the specific force in nav, w_body the rate the attitude turned by.
   void Update(const Eigen::Vector3d& f_nav_m_s2, const Eigen::Vector3d& w_body_rad_s, double dt_s,

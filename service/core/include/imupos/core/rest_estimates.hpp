@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -63,7 +64,13 @@ class RestEstimates {
   // rest has as many new samples as the last estimate had (its window doubles), then every
   // bias.median_window: a long window must not leave the published bias at the alignment's one
   // second for a whole window.
-  bool RefreshDue(double rest_age_s) const noexcept;
+  bool RefreshDue(double rest_age_s) const noexcept {
+    const std::size_t refresh = std::max<std::size_t>(
+        kMinRestSamples,
+        std::min<std::size_t>(static_cast<std::size_t>(config_.median_window), bias_.sample_count));
+    return rest_age_s >= stillness_.t_stop_max_s &&
+           (!rest_has_estimate_ || pushes_since_estimate_ >= refresh);
+  }
   // The biases from the window's samples up to cutoff_ns, with the attitude the motion will
   // start from (or the rest goes on with).
   void TakeBias(std::int64_t cutoff_ns, const Eigen::Quaterniond& q_nav_body) noexcept;

@@ -55,11 +55,11 @@ class RestWindow {
   double GyroBlockMeanStd(std::int64_t block_ns) const noexcept;
 
  private:
-  // One channel's statistics over column_[0..n).
+  // One channel's statistics over column_[0..n), whose sum is sum.
   struct Channel {
     double mean, sd, median, spread, clipped_mean;
   };
-  Channel Describe(std::size_t n) noexcept;
+  Channel Describe(std::size_t n, double sum) noexcept;
   double MedianOf(std::size_t n) noexcept;  // of scratch_[0..n), reorders it
 
   RingBuffer<ImuSample> samples_;

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "imupos/core/attitude.hpp"
 #include "imupos/core/ring_buffer.hpp"
 #include "imupos/core/types.hpp"
 
@@ -44,14 +45,23 @@ class Strapdown {
   // After a gap: velocity and history are lost; attitude and position are kept.
   void ForgetMotion() noexcept;
 
-  void BeginSample(const ImuSample& s) noexcept;
-  void EndSample(const ImuSample& s, double dt_s) noexcept;
+  void BeginSample(const ImuSample& s) noexcept {
+    if (!have_prev_) w_prev_ = s.gyro_rad_s;
+    q_before_ = q_;
+  }
+  void EndSample(const ImuSample& s, double dt_s) noexcept {
+    history_.PushBack(Recorded{s, dt_s, q_before_});
+    w_prev_ = s.gyro_rad_s;
+    have_prev_ = true;
+  }
 
   // A moving step: mid-point rate, quaternion propagation, the drift removed, the force to nav
   // less the reference, trapezoidal velocity and position.
   StrapdownStep Integrate(const ImuSample& s, double dt_s, const StrapdownModel& model) noexcept;
   // A step at rest (zero-velocity update): the attitude follows the gyro, position is held.
-  void HoldStill(const ImuSample& s, double dt_s, const Eigen::Vector3d& gyro_bias_rad_s) noexcept;
+  void HoldStill(const ImuSample& s, double dt_s, const Eigen::Vector3d& gyro_bias_rad_s) noexcept {
+    q_ = PropagateBodyRate(q_, 0.5 * (w_prev_ + s.gyro_rad_s) - gyro_bias_rad_s, dt_s);
+  }
 
   // Roll and pitch from a rest's mean force: the first time the attitude is levelled (yaw 0) at
   // the origin, after a gap only its tilt is corrected (heading and position kept). The

@@ -39,7 +39,6 @@ class WindowStatisticDetector final : public RestDetector {
   };
   void UseNoise(double accel_sigma_m_s2, double gyro_sigma_rad_s, double gravity_m_s2,
                 double gyro_window_mean_sigma_rad_s) noexcept override;
-  void Slide(const ImuSample& s) noexcept;  // the window ends at s
   void Resum() noexcept;
   void JudgeBootstrap(double n) noexcept;
   void JudgeCalibrated(double n) noexcept;
