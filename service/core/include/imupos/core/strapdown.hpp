@@ -45,10 +45,12 @@ class Strapdown {
   // After a gap: velocity and history are lost; attitude and position are kept.
   void ForgetMotion() noexcept;
 
+  // Notes the attitude before s; after a reset or gap, s's rate is also the previous one.
   void BeginSample(const ImuSample& s) noexcept {
     if (!have_prev_) w_prev_ = s.gyro_rad_s;
     q_before_ = q_;
   }
+  // Records s with its time step and the attitude noted before it.
   void EndSample(const ImuSample& s, double dt_s) noexcept {
     history_.PushBack(Recorded{s, dt_s, q_before_});
     w_prev_ = s.gyro_rad_s;
