@@ -72,6 +72,7 @@ cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
 bool LoadConfig(const std::string& path, config::Config* cfg) {
   if (path.empty()) return true;
   const config::LoadResult loaded = config::LoadFile(path);
+  for (const auto& notice : loaded.notices) std::cerr << "imupos-replay: " << notice << "\n";
   if (!loaded.ok) {
     std::cerr << "imupos-replay: configuration " << path << " rejected:\n";
     for (const auto& e : loaded.errors) std::cerr << "  " << e << "\n";

@@ -98,6 +98,9 @@ bool LoadConfiguration(const Args& args, cfg::Config* config) {
   } else {
     loaded = cfg::LoadFile(args.config_file);
   }
+  for (const std::string& notice : loaded.notices) {
+    std::fprintf(stderr, "imupos-service: %s\n", notice.c_str());
+  }
   if (!loaded.ok) {
     std::fprintf(stderr, "imupos-service: configuration %s is not valid:\n%s",
                  args.config_file.empty() ? "(defaults)" : args.config_file.c_str(),

@@ -3,9 +3,17 @@
 add_library(imupos_core
   src/types.cpp
   src/sample_gate.cpp
-  src/stillness.cpp
-  src/bias.cpp
+  src/rest_detector.cpp
+  src/window_statistic_detector.cpp
+  src/step_difference_detector.cpp
+  src/force_gates.cpp
+  src/rest_window.cpp
   src/attitude.cpp
+  src/rest_estimates.cpp
+  src/levelling.cpp
+  src/strapdown.cpp
+  src/published_tilt.cpp
+  src/velocity_dedrift.cpp
   src/estimator.cpp)
 add_library(imupos::core ALIAS imupos_core)
 target_include_directories(imupos_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,10 +12,17 @@
 #   support  the test support's own readers (the loopback guard's /proc parsers)
 #   dds      the one IDL <-> core conversion point and the QoS file (with IMUPOS_BUILD_DDS)
 add_executable(imupos_unit_tests
+  core/ring_buffer_test.cpp
   core/sample_gate_test.cpp
-  core/stillness_test.cpp
-  core/bias_test.cpp
+  core/rest_detector_test.cpp
+  core/force_gates_test.cpp
+  core/rest_window_test.cpp
   core/attitude_test.cpp
+  core/rest_estimates_test.cpp
+  core/levelling_test.cpp
+  core/strapdown_test.cpp
+  core/published_tilt_test.cpp
+  core/velocity_dedrift_test.cpp
   core/estimator_test.cpp
   cli/program_test.cpp
   csv/csv_test.cpp

@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "analytic.hpp"
+#include "imupos/core/rest_detector.hpp"
+#include "imupos/core/step_difference_detector.hpp"
+#include "imupos/core/window_statistic_detector.hpp"
+
+namespace imupos::core {
+namespace {
+
+using test::kG;
+
+// Feeds samples and returns the share of them the detector called still.
+double StillShare(RestDetector& d, const std::vector<ImuSample>& samples, double from_s,
+                  double to_s) {
+  std::size_t n = 0, still = 0;
+  for (const auto& s : samples) {
+    d.Update(s);
+    const double t = NsToS(s.t_ns);
+    if (t >= from_s && t <= to_s) {
+      ++n;
+      still += d.still() ? 1 : 0;
+    }
+  }
+  return n ? static_cast<double>(still) / static_cast<double>(n) : 0.0;
+}
+
+// Gives d the noise, gravity and gyro bias of a sensor with this noise, as the first rest would.
+void Calibrate(const test::Noise& noise, RestDetector* d) {
+  d->SetNoise(noise.accel_sigma_m_s2, noise.gyro_sigma_rad_s,
+              (Eigen::Vector3d(0, 0, kG) + noise.accel_bias_m_s2).norm());
+  d->SetGyroBias(noise.gyro_bias_rad_s);
+}
+
+TEST(StatisticalDetector, CallsANoisyRestStillOnceCalibrated) {
+  StillnessConfig c;
+  WindowStatisticDetector d(c);
+  test::Noise noise = test::MemsNoise();
+  Calibrate(noise, &d);
+  const auto samples = test::RestMoveRest(400, 10, 0, 0, Eigen::Vector3d::Zero(), noise);
+  EXPECT_GT(StillShare(d, samples, 1.0, 10.0), 0.99);
+}
+
+TEST(StatisticalDetector, BootstrapLimitsAcceptARestBeforeNoiseIsKnown) {
+  WindowStatisticDetector d(StillnessConfig{});
+  const auto samples = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise());
+  EXPECT_GT(StillShare(d, samples, 0.5, 3.0), 0.99);
+  EXPECT_FALSE(d.calibrated());
+}
+
+TEST(StatisticalDetector, SlowSteadyRotationIsNotRest) {
+  StillnessConfig c;
+  WindowStatisticDetector d(c);
+  test::Noise noise = test::MemsNoise();
+  Calibrate(noise, &d);
+  // 1 deg/s about the vertical: gravity does not change, only the gyro shows the turn.
+  const auto samples = test::RestThenSpin(400, 2, 20, 1.0 * test::kPi / 180.0, noise);
+  EXPECT_LT(StillShare(d, samples, 2.2, 22.0), 0.01);
+}
+
+TEST(StatisticalDetector, AMoveIsNotRest) {
+  WindowStatisticDetector d(StillnessConfig{});
+  test::Noise noise = test::MemsNoise();
+  Calibrate(noise, &d);
+  const auto samples = test::RestMoveRest(400, 2, 2, 2, Eigen::Vector3d(1, 0, 0), noise);
+  // The middle of a 1 m / 2 s minimum-jerk move has accelerations far above the noise except
+  // right at its zero crossing (t = 3 s), which the window spans.
+  EXPECT_LT(StillShare(d, samples, 2.1, 3.9), 0.05);
+}
+
+TEST(PaperDetector, UsesStepMeansAgainstTheNonmovingLimit) {
+  StillnessConfig c;
+  c.detector = DetectorKind::kPaper;
+  c.step_s = 0.5;
+  StepDifferenceDetector d(c);
+  EXPECT_DOUBLE_EQ(d.threshold(), 1.5e-3);
+  // Noise-free rest: consecutive step means are equal, so the test says still.
+  const auto quiet = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::Noise{});
+  EXPECT_GT(StillShare(d, quiet, 1.1, 3.0), 0.99);
+}
+
+TEST(PaperDetector, RawSampleDifferencesOnARealSensorNeverSayStill) {
+  // The paper's limit applied to single samples (a step of one sample) with MEMS noise.
+  StillnessConfig c;
+  c.detector = DetectorKind::kPaper;
+  c.step_s = 1e-9;
+  StepDifferenceDetector d(c);
+  const auto samples = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise());
+  EXPECT_LT(StillShare(d, samples, 0.5, 3.0), 0.01);
+}
+
+TEST(RestDetectorFactory, MakesTheTestTheConfigurationNames) {
+  StillnessConfig c;
+  c.window_s = 0.2;
+  c.step_s = 0.3;
+  const std::unique_ptr<RestDetector> statistical = MakeRestDetector(c);
+  EXPECT_NE(dynamic_cast<WindowStatisticDetector*>(statistical.get()), nullptr);
+  EXPECT_DOUBLE_EQ(statistical->lag_s(), 0.2);
+  EXPECT_TRUE(statistical->force_gates_apply());
+  c.detector = DetectorKind::kPaper;
+  const std::unique_ptr<RestDetector> paper = MakeRestDetector(c);
+  EXPECT_NE(dynamic_cast<StepDifferenceDetector*>(paper.get()), nullptr);
+  EXPECT_DOUBLE_EQ(paper->lag_s(), 0.6);  // two steps
+  EXPECT_FALSE(paper->force_gates_apply());
+}
+
+TEST(StatisticalDetector, ResetForgetsTheSamplesButKeepsTheNoise) {
+  WindowStatisticDetector d(StillnessConfig{});
+  EXPECT_DOUBLE_EQ(d.threshold(), 1.0);  // bootstrap scale until the noise is known
+  test::Noise noise = test::MemsNoise();
+  Calibrate(noise, &d);
+  const auto samples = test::RestMoveRest(400, 2, 0, 0, Eigen::Vector3d::Zero(), noise);
+  EXPECT_GT(StillShare(d, samples, 0.5, 2.0), 0.99);
+  d.Reset();
+  EXPECT_TRUE(d.calibrated());
+  EXPECT_FALSE(d.still());
+  EXPECT_DOUBLE_EQ(d.threshold(), StillnessConfig{}.threshold);
+  EXPECT_EQ(d.mean_accel(), Eigen::Vector3d::Zero());  // an empty window
+  d.Update(samples.front());
+  EXPECT_FALSE(d.still());  // one sample is no window
+}
+
+TEST(StatisticalDetector, MeanAccelIsTheWindowMean) {
+  StillnessConfig c;
+  c.window_s = 0.1;
+  WindowStatisticDetector d(c);
+  // 400 Hz: the 0.1 s window holds 40 samples; the last 40 have x = 1, the earlier ones x = 5.
+  for (int k = 0; k < 200; ++k) {
+    ImuSample s;
+    s.t_ns = static_cast<std::int64_t>(k) * 2'500'000;
+    s.accel_m_s2 = {k < 160 ? 5.0 : 1.0, 0.0, kG};
+    d.Update(s);
+  }
+  EXPECT_NEAR(d.mean_accel().x(), 1.0, 1e-12);
+  EXPECT_NEAR(d.mean_accel().z(), kG, 1e-12);
+}
+
+TEST(PaperDetector, MeanAccelIsTheLastFullStepAndNoiseDoesNotMoveTheLimit) {
+  StillnessConfig c;
+  c.step_s = 0.1;
+  StepDifferenceDetector d(c);
+  d.SetNoise(0.5, 0.1, kG);
+  EXPECT_TRUE(d.calibrated());
+  EXPECT_DOUBLE_EQ(d.threshold(), c.a_dot_max_m_s2);
+  // 400 Hz steps of 0.1 s: the first two steps at x = 2, then x = 3 up to 0.25 s (inside the
+  // third step, which is not complete).
+  for (int k = 0; k <= 100; ++k) {
+    ImuSample s;
+    s.t_ns = static_cast<std::int64_t>(k) * 2'500'000;
+    s.accel_m_s2 = {NsToS(s.t_ns) < 0.21 ? 2.0 : 3.0, 0.0, kG};
+    d.Update(s);
+  }
+  EXPECT_DOUBLE_EQ(d.mean_accel().x(), 2.0);
+  EXPECT_TRUE(d.still());
+  EXPECT_DOUBLE_EQ(d.threshold(), c.a_dot_max_m_s2);
+}
+
+}  // namespace
+}  // namespace imupos::core
