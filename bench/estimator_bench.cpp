@@ -6,7 +6,7 @@
 //   strapdown_baseline     the same replay through the minimal strapdown step below (quaternion
 //                          update, rotation to nav, gravity removal, double integration; no
 //                          gate, detection, alignment or bias work)
-//   median_window/N        the full Step over a 150 s rest with bias.median_window = N: the
+//   rest_window/N        the full Step over a 150 s rest with bias.rest_window = N: the
 //                          worst case for the medians (the window fills and is refreshed every N
 //                          samples). Mean cost per sample must not grow with N; the Step that
 //                          takes a bias (bias_step_us, median of those Steps) does: it is the
@@ -181,10 +181,10 @@ void BM_StrapdownBaseline(benchmark::State& state) {
   state.counters["recording_s"] = ib::RecordingSeconds(rec);
 }
 
-void BM_MedianWindow(benchmark::State& state) {
+void BM_RestWindow(benchmark::State& state) {
   const auto& rec = LongRest();
   core::EstimatorConfig config;
-  config.bias.median_window = static_cast<std::int32_t>(state.range(0));
+  config.bias.rest_window = static_cast<std::int32_t>(state.range(0));
   for (auto _ : state) {
     state.PauseTiming();
     auto estimator = std::make_unique<core::DeviceEstimator>(config);
@@ -336,7 +336,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("estimator_step", BM_EstimatorStep)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("strapdown_baseline", BM_StrapdownBaseline)
       ->Unit(benchmark::kNanosecond);
-  auto* mw = benchmark::RegisterBenchmark("median_window", BM_MedianWindow);
+  auto* mw = benchmark::RegisterBenchmark("rest_window", BM_RestWindow);
   for (auto w : windows) mw->Arg(w);
   mw->Unit(benchmark::kNanosecond);
   auto* dv = benchmark::RegisterBenchmark("devices", BM_Devices);
@@ -378,7 +378,7 @@ int main(int argc, char** argv) {
   ib::Json window_ns, window_max_us, window_bias_us, window_updates, window_transitions;
   double first_window_ns = 0.0, last_window_ns = 0.0;
   for (auto w : windows) {
-    const auto it = f.find("median_window/" + std::to_string(w));
+    const auto it = f.find("rest_window/" + std::to_string(w));
     if (it == f.end()) continue;
     window_ns.Add(std::to_string(w), it->second.cpu_ns_per_sample);
     window_max_us.Add(std::to_string(w), it->second.counters.at("max_step_us"));
@@ -388,13 +388,13 @@ int main(int argc, char** argv) {
     if (first_window_ns == 0.0) first_window_ns = it->second.cpu_ns_per_sample;
     last_window_ns = it->second.cpu_ns_per_sample;
   }
-  result.Add("median_window_ns_per_sample", window_ns);
-  result.Add("median_window_max_step_us", window_max_us);
-  result.Add("median_window_bias_step_us", window_bias_us);
-  result.Add("median_window_bias_updates", window_updates);
-  result.Add("median_window_transitions", window_transitions);
+  result.Add("rest_window_ns_per_sample", window_ns);
+  result.Add("rest_window_max_step_us", window_max_us);
+  result.Add("rest_window_bias_step_us", window_bias_us);
+  result.Add("rest_window_bias_updates", window_updates);
+  result.Add("rest_window_transitions", window_transitions);
   if (first_window_ns > 0.0) {
-    result.Add("median_window_growth", last_window_ns / first_window_ns);
+    result.Add("rest_window_growth", last_window_ns / first_window_ns);
   }
   ib::Json dev_ns, dev_heap, dev_mallinfo;
   for (auto n : device_counts) {

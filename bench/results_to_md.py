@@ -27,12 +27,12 @@ def main(path):
                 f"Recording: {f(e['recording_s'], 1)} s, {e['samples']} samples; heap allocations per Step: "
                 f"{e['allocs_per_sample']}.", ""]
         out += ["### Table 2 — cost growth: median window N and device count", "",
-                "| bias.median_window N | ns / sample (150 s rest) | bias Step (µs) | slowest Step (µs) | bias updates | still↔moving changes |",
+                "| bias.rest_window N | ns / sample (150 s rest) | bias Step (µs) | slowest Step (µs) | bias updates | still↔moving changes |",
                 "|---|---|---|---|---|---|"]
-        for n, v in e["median_window_ns_per_sample"].items():
-            out.append(f"| {n} | {f(v)} | {f(e['median_window_bias_step_us'][n])} | "
-                       f"{f(e['median_window_max_step_us'][n])} | {f(e['median_window_bias_updates'][n])} | "
-                       f"{f(e['median_window_transitions'][n])} |")
+        for n, v in e["rest_window_ns_per_sample"].items():
+            out.append(f"| {n} | {f(v)} | {f(e['rest_window_bias_step_us'][n])} | "
+                       f"{f(e['rest_window_max_step_us'][n])} | {f(e['rest_window_bias_updates'][n])} | "
+                       f"{f(e['rest_window_transitions'][n])} |")
         out += ["", "| devices (interleaved, one thread) | ns / sample | heap / device (counted) | heap / device (mallinfo2) |",
                 "|---|---|---|---|"]
         for n, v in e["devices_ns_per_sample"].items():

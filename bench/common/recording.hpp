@@ -16,7 +16,7 @@ namespace imupos::bench {
 // back, a steady yaw turn), 46 s, about half of it at rest. Deterministic for a seed.
 std::vector<core::ImuSample> RealisticRecording(double rate_hz = 1000.0, std::uint64_t seed = 11);
 // A long rest (the worst case for the bias medians: the window fills and is refreshed every
-// median_window samples). BMI-class, deterministic.
+// rest_window samples). BMI-class, deterministic.
 std::vector<core::ImuSample> RestRecording(double duration_s, double rate_hz = 1000.0,
                                            std::uint64_t seed = 12);
 

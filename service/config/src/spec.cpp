@@ -315,7 +315,7 @@ std::vector<Entry> MakeEntries() {
            "mean specific force over it."),
 
       // --- bias: taken at each rest ---
-      Integer("bias.rest_window", kBias, &BiasConfig::median_window, Between(1, 1000000), "samples",
+      Integer("bias.rest_window", kBias, &BiasConfig::rest_window, Between(1, 1000000), "samples",
               "Number of most recent still samples that give the biases, by median or clipped "
               "mean (the paper's N)."),
       Choice("bias.estimator", kBias, &BiasConfig::estimator,

@@ -8,7 +8,7 @@ namespace imupos::core {
 RestEstimates::RestEstimates(const BiasConfig& bias, const StillnessConfig& stillness)
     : config_(bias),
       stillness_(stillness),
-      window_(static_cast<std::size_t>(std::max(bias.median_window, 1))) {}
+      window_(static_cast<std::size_t>(std::max(bias.rest_window, 1))) {}
 
 void RestEstimates::Reset() noexcept {
   ForgetRest();

@@ -108,7 +108,7 @@ TEST(ConfigLoad, AcceptsYamlNumberForms) {
   EXPECT_EQ(result.config.estimator.stillness.threshold, 2.5);
   EXPECT_EQ(result.config.estimator.stillness.a_dot_max_m_s2, 0.5);
   EXPECT_EQ(result.config.estimator.stillness.t_stop_max_s, 2.0);
-  EXPECT_EQ(result.config.estimator.bias.median_window, 12);
+  EXPECT_EQ(result.config.estimator.bias.rest_window, 12);
 }
 
 TEST(ConfigLoad, ReportsOutOfRangeAsKeyValueRuleAndUnit) {
@@ -182,7 +182,7 @@ using Notices = std::vector<std::string>;
 TEST(ConfigLoad, ARenamedKeyIsReadUnderItsOldNameWithANotice) {
   const LoadResult result = LoadString("bias:\n  median_window: 512\n");
   ASSERT_TRUE(result.ok) << DescribeErrors(result);
-  EXPECT_EQ(result.config.estimator.bias.median_window, 512);
+  EXPECT_EQ(result.config.estimator.bias.rest_window, 512);
   EXPECT_EQ(result.config, LoadString("bias:\n  rest_window: 512\n").config);
   EXPECT_EQ(result.notices,
             Notices{"bias.median_window is renamed bias.rest_window; use the new name"});
@@ -238,7 +238,7 @@ TEST(ConfigLoad, ReadsFile) {
       WriteTempFile("imupos_config_test_read.yaml", "bias:\n  rest_window: 5\n");
   const LoadResult result = LoadFile(path);
   ASSERT_TRUE(result.ok) << DescribeErrors(result);
-  EXPECT_EQ(result.config.estimator.bias.median_window, 5);
+  EXPECT_EQ(result.config.estimator.bias.rest_window, 5);
   std::remove(path.c_str());
 }
 

@@ -141,7 +141,7 @@ TEST(ConfigSpec, NamesTheMembersTheyBind) {
   EXPECT_EQ(config.estimator.stillness.detector, core::DetectorKind::kPaper);
   EXPECT_EQ(config.estimator.stillness.t_stop_max_s, 2.5);
   EXPECT_EQ(config.estimator.stillness.min_still_s, 0.2);
-  EXPECT_EQ(config.estimator.bias.median_window, 77);
+  EXPECT_EQ(config.estimator.bias.rest_window, 77);
   EXPECT_FALSE(config.estimator.attitude.learn_motion_tilt_drift);
   EXPECT_EQ(config.service.log_level, "debug");
   EXPECT_EQ(config.service.qos_profile_file, "/etc/qos.xml");

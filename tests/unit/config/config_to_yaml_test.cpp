@@ -116,7 +116,7 @@ TEST(ConfigToYaml, CommentsEveryKeyWithUnitAndRange) {
 TEST(ConfigToYaml, WritesTheEffectiveValues) {
   Config config;
   config.estimator.stillness.detector = core::DetectorKind::kPaper;
-  config.estimator.bias.median_window = 4096;
+  config.estimator.bias.rest_window = 4096;
   config.estimator.integration.dedrift_at_stop = false;
   const std::string yaml = ToYaml(config);
   EXPECT_NE(yaml.find("  detector: paper "), std::string::npos) << yaml;

@@ -105,7 +105,7 @@ TEST(RestEstimates, ANoisyGyroIsRejectedWithItsOwnReason) {
 
 TEST(RestEstimates, TheRefreshComesAtTStopMaxThenAsTheWindowDoubles) {
   BiasConfig c;
-  c.median_window = 1000;
+  c.rest_window = 1000;
   RestEstimates e = Aligned(c);  // the alignment estimate had 400 samples
   e.BeginRest(false);            // a new rest after a motion: no estimate from it yet
   EXPECT_FALSE(e.RefreshDue(0.9));
@@ -120,7 +120,7 @@ TEST(RestEstimates, TheRefreshComesAtTStopMaxThenAsTheWindowDoubles) {
   EXPECT_TRUE(e.RefreshDue(2.0));  // as many new samples as the last estimate had
   e.TakeBias(1000 * kStepNs, kLevel);
   EXPECT_EQ(e.bias().sample_count, 1000u);
-  // From a full window on, every bias.median_window samples.
+  // From a full window on, every bias.rest_window samples.
   AddRest(&e, 1000 * kStepNs, 999, Eigen::Vector3d(0, 0, kG), kGyroBias, 0.02, 0.003, 8);
   EXPECT_FALSE(e.RefreshDue(5.0));
   AddRest(&e, 1999 * kStepNs, 1, Eigen::Vector3d(0, 0, kG), kGyroBias, 0.02, 0.003, 9);

@@ -94,7 +94,7 @@ struct BiasConfig {
   // clipped mean (key bias.rest_window, formerly bias.median_window). 4096 is 4 s at 1 kHz, 14 s
   // at 286 Hz: long enough that the estimate's noise is small against a consumer part's bias
   // instability, short enough to follow it.
-  std::int32_t median_window = 4096;
+  std::int32_t rest_window = 4096;
   // A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted.
   double max_spread_ratio = 3.0;
 };

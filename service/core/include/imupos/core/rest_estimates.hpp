@@ -62,12 +62,12 @@ class RestEstimates {
   void TakeAlignment(const RestStats& st, const Eigen::Quaterniond& q_nav_body) noexcept;
   // Whether a rest of rest_age_s is due a new bias: once at t_stop_max_s, then each time the
   // rest has as many new samples as the last estimate had (its window doubles), then every
-  // bias.median_window: a long window must not leave the published bias at the alignment's one
+  // bias.rest_window: a long window must not leave the published bias at the alignment's one
   // second for a whole window.
   bool RefreshDue(double rest_age_s) const noexcept {
     const std::size_t refresh = std::max<std::size_t>(
         kMinRestSamples,
-        std::min<std::size_t>(static_cast<std::size_t>(config_.median_window), bias_.sample_count));
+        std::min<std::size_t>(static_cast<std::size_t>(config_.rest_window), bias_.sample_count));
     return rest_age_s >= stillness_.t_stop_max_s &&
            (!rest_has_estimate_ || pushes_since_estimate_ >= refresh);
   }
