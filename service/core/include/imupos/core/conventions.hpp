@@ -20,6 +20,7 @@
 // far below the noise of the sensors this serves and is not modelled).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace imupos::core {
@@ -27,5 +28,11 @@ namespace imupos::core {
 constexpr double kNsPerS = 1e9;
 
 constexpr double NsToS(std::int64_t t_ns) { return static_cast<double>(t_ns) / kNsPerS; }
+
+// Seconds to the nearest nanosecond (a period or a threshold given in seconds). t_s must be
+// finite and within the int64 range of nanoseconds (about +-292 years).
+inline std::int64_t SToNs(double t_s) {
+  return static_cast<std::int64_t>(std::llround(t_s * kNsPerS));
+}
 
 }  // namespace imupos::core
