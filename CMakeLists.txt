@@ -40,7 +40,7 @@ set(IMUPOS_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 include(GNUInstallDirs)
 set(IMUPOS_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_DATADIR}/imupos/config")
 
-# The rooms (docs/architecture.md): service/ (core, config, cli, dds, app), offline/ (csv, sim,
+# The rooms (docs/architecture.md): service/ (core, config, cli, dds, runtime, app), offline/ (csv, sim,
 # eval, replay), clients/, then the tests and the benchmarks.
 add_subdirectory(service)
 add_subdirectory(offline)

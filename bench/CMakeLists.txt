@@ -24,8 +24,9 @@ set(imupos_bench_smoke_estimator $<TARGET_FILE:imupos-estimator-bench> --smoke)
 if(TARGET imupos-service)
   find_package(Threads REQUIRED)
   add_executable(imupos-bench-relay relay_main.cpp)
-  target_link_libraries(imupos-bench-relay PRIVATE imupos::dds imupos::cli imupos_test_support
-                        Threads::Threads imupos::build_flags)
+  # The relay's hand-over variant uses the service's SampleQueue (imupos::runtime).
+  target_link_libraries(imupos-bench-relay PRIVATE imupos::runtime imupos::dds imupos::cli
+                        imupos_test_support Threads::Threads imupos::build_flags)
 
   set(imupos_bench_defs
     IMUPOS_BENCH_SERVICE_EXE="$<TARGET_FILE:imupos-service>"

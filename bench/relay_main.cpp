@@ -30,8 +30,8 @@
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
-#include "imupos/dds/sample_queue.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/runtime/sample_queue.hpp"
 
 #include "dds_test_env.hpp"
 
@@ -39,6 +39,7 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 namespace idds = imupos::dds;
+namespace irt = imupos::runtime;
 namespace msg = imupos::msg;
 using eprosima::fastrtps::types::ReturnCode_t;
 
@@ -85,12 +86,12 @@ class DirectRelay : public fdds::DataReaderListener {
 // The listener half of the hand-off: takes, converts, queues (as the service's ImuListener).
 class QueueingListener : public fdds::DataReaderListener {
  public:
-  explicit QueueingListener(idds::SampleQueue* queue) : queue_(queue) {}
+  explicit QueueingListener(irt::SampleQueue* queue) : queue_(queue) {}
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard<std::mutex> lock(mutex_);
     while (reader->take_next_sample(&imu_, &info_) == ReturnCode_t::RETCODE_OK) {
       if (!info_.valid_data) continue;
-      entry_.device = idds::DeviceKey::From({imu_.device_id().c_str(), imu_.device_id().size()});
+      entry_.device = irt::DeviceKey::From({imu_.device_id().c_str(), imu_.device_id().size()});
       entry_.seq = imu_.reading().seq();
       entry_.sample = idds::ToCore(imu_.reading());
       queue_->Push(entry_);
@@ -98,15 +99,15 @@ class QueueingListener : public fdds::DataReaderListener {
   }
 
  private:
-  idds::SampleQueue* queue_;
+  irt::SampleQueue* queue_;
   std::mutex mutex_;
   msg::Imu imu_;
   fdds::SampleInfo info_;
-  idds::QueuedSample entry_;
+  irt::QueuedSample entry_;
 };
 
-void RunHandoffWorker(idds::SampleQueue* queue, fdds::DataWriter* writer) {
-  std::vector<idds::QueuedSample> batch(256);
+void RunHandoffWorker(irt::SampleQueue* queue, fdds::DataWriter* writer) {
+  std::vector<irt::QueuedSample> batch(256);
   msg::Pose pose;
   pose.frame("nav");
   msg::ImuReading reading;
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
   try {
     idds::LoadQosProfiles(qos);
     // Declared before the participant, so they outlive its readers (deleted with it).
-    idds::SampleQueue queue(16384);
+    irt::SampleQueue queue(16384);
     QueueingListener queueing(&queue);
     std::unique_ptr<DirectRelay> direct;
     std::thread worker;

@@ -16,9 +16,9 @@
 #include "imupos/cli/parse.hpp"
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/config/config.hpp"
-#include "imupos/dds/log.hpp"
 #include "imupos/dds/participant.hpp"
-#include "imupos/dds/service.hpp"
+#include "imupos/runtime/log.hpp"
+#include "imupos/runtime/service.hpp"
 
 namespace {
 
@@ -99,6 +99,7 @@ bool ParseArgs(int argc, char** argv, Args* args, bool* help) {
 
 int main(int argc, char** argv) {
   namespace idds = imupos::dds;
+  namespace irt = imupos::runtime;
   namespace cfg = imupos::config;
   Args args;
   bool help = false;
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
   if (config.service.qos_profile_file.empty()) {
     config.service.qos_profile_file = idds::DefaultQosFile();
   }
-  const auto level = idds::ParseLogLevel(config.service.log_level);
+  const auto level = irt::ParseLogLevel(config.service.log_level);
   if (!level) {
     std::fprintf(stderr,
                  "imupos-service: service.log_level = %s: must be error | warn | info | "
@@ -134,8 +135,8 @@ int main(int argc, char** argv) {
                  config.service.log_level.c_str());
     return kExitConfig;
   }
-  idds::SetLogLevel(*level);
-  idds::RouteFastDdsLogToStderr(*level);
+  irt::SetLogLevel(*level);
+  irt::RouteFastDdsLogToStderr(*level);
 
   const std::string effective = cfg::ToYaml(config);
   if (args.print_config) {
@@ -156,26 +157,26 @@ int main(int argc, char** argv) {
   imupos::cli::InstallStopHandlers();
 
   try {
-    idds::ServiceOptions options;
+    irt::ServiceOptions options;
     options.service_id = args.service_id;
-    idds::Service service(config, options);
+    irt::Service service(config, options);
     service.Start();
     while (!imupos::cli::StopRequested()) {
       const timespec period{0, 20'000'000};  // 20 ms: how soon a signal is acted on
       nanosleep(&period, nullptr);
     }
-    idds::Log(idds::LogLevel::kInfo, "signal received: shutting down");
+    irt::Log(irt::LogLevel::kInfo, "signal received: shutting down");
     service.Stop();
-  } catch (const idds::ConfigConflict& e) {
-    idds::Log(idds::LogLevel::kError, "%s", e.what());
+  } catch (const irt::ConfigConflict& e) {
+    irt::Log(irt::LogLevel::kError, "%s", e.what());
     return kExitConfig;
   } catch (const idds::DdsError& e) {
-    idds::Log(idds::LogLevel::kError, "DDS set-up failed: %s", e.what());
+    irt::Log(irt::LogLevel::kError, "DDS set-up failed: %s", e.what());
     return kExitDds;
   } catch (const std::exception& e) {
-    idds::Log(idds::LogLevel::kError, "internal error: %s", e.what());
+    irt::Log(irt::LogLevel::kError, "internal error: %s", e.what());
     return kExitInternal;
   }
-  idds::Log(idds::LogLevel::kInfo, "stopped cleanly");
+  irt::Log(irt::LogLevel::kInfo, "stopped cleanly");
   return kExitOk;
 }

@@ -1,8 +1,9 @@
-# imupos::dds — the thin DDS adapter: IDL types generated at build time, the one conversion point
-# between IDL and core types, RAII wrappers around Fast DDS entities, and the service runtime.
+# imupos::dds — what every DDS client of imupos links (the service, the clients, the tests and
+# benchmarks): the IDL types generated at build time (imupos::msgs), the one conversion point
+# between them and imupos's own types, RAII around Fast DDS entities, topic and profile names and
+# the QoS file. The service runtime is imupos::runtime (service/runtime).
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
-find_package(Threads REQUIRED)
 find_program(IMUPOS_FASTDDSGEN fastddsgen REQUIRED)
 
 # --- Generated types: idl/imupos.idl -> <build>/generated/imupos/idl/*.{h,cxx}, never edited ---
@@ -29,16 +30,12 @@ set_target_properties(imupos_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # (build-tree runs and tests), then the installed copy.
 add_library(imupos_dds
   src/convert.cpp
-  src/log.cpp
-  src/output_policy.cpp
-  src/participant.cpp
-  src/sample_queue.cpp
-  src/service.cpp)
+  src/participant.cpp)
 add_library(imupos::dds ALIAS imupos_dds)
 target_include_directories(imupos_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_dds
-  PUBLIC imupos::msgs imupos::core imupos::config
-  PRIVATE imupos::build_flags Threads::Threads)
+  PUBLIC imupos::msgs imupos::core
+  PRIVATE imupos::build_flags)
 target_compile_definitions(imupos_dds PRIVATE
   IMUPOS_QOS_FILE_SOURCE="${IMUPOS_SOURCE_DIR}/config/imupos_qos.xml"
   IMUPOS_QOS_FILE_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/imupos/config/imupos_qos.xml")

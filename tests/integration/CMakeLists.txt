@@ -6,8 +6,10 @@
 
 add_library(imupos_itest_common STATIC itest_common.cpp)
 target_include_directories(imupos_itest_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The expected outputs run the service's OutputPolicy (imupos::runtime); the test programs
+# themselves are DDS clients (imupos::dds).
 target_link_libraries(imupos_itest_common PUBLIC imupos::dds imupos::sim imupos::config imupos::cli
-                      imupos_test_support PRIVATE imupos::build_flags)
+                      imupos_test_support PRIVATE imupos::runtime imupos::build_flags)
 
 add_executable(imupos-itest-pub itest_pub_main.cpp)
 target_link_libraries(imupos-itest-pub PRIVATE imupos_itest_common imupos::build_flags)

@@ -25,6 +25,7 @@
 #include "imupos/core/estimator.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/runtime/output_policy.hpp"
 #include "imupos/sim/imu_simulator.hpp"
 #include "imupos/sim/scenarios.hpp"
 #include "imupos/sim/sensor_model.hpp"
@@ -136,8 +137,8 @@ Expected ComputeExpected(const std::string& device_id, const std::vector<Reading
                          const std::vector<std::size_t>& reset_before) {
   Expected out;
   core::DeviceEstimator estimator(config.estimator);
-  dds::OutputPolicy policy(
-      dds::MakeOutputPolicyConfig(config.service.pose_rate_hz, config.service.status_period_s));
+  runtime::OutputPolicy policy(
+      runtime::MakeOutputPolicyConfig(config.service.pose_rate_hz, config.service.status_period_s));
   core::SampleCounters base;
   auto add = [](const core::SampleCounters& c, core::SampleCounters* into) {
     into->received += c.received;
@@ -156,7 +157,7 @@ Expected ComputeExpected(const std::string& device_id, const std::vector<Reading
     }
     const Reading& reading = readings[i];
     const core::StepResult result = estimator.Step(reading.sample);
-    const dds::OutputDecision d = policy.Decide(result, reading.sample.t_ns);
+    const runtime::OutputDecision d = policy.Decide(result, reading.sample.t_ns);
     if (d.pose) {
       msg::Pose m;
       m.device_id(device_id);

@@ -18,7 +18,6 @@
 #include "dds_test_env.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/core/types.hpp"
-#include "imupos/dds/output_policy.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imupos.h"
 

@@ -9,7 +9,8 @@
 #   eval     the metrics, the naive baseline and the plots
 #   replay   imupos-replay on malformed input
 #   support  the test support's own readers (the loopback guard's /proc parsers)
-#   dds      the one IDL <-> core conversion point and the QoS file (with IMUPOS_BUILD_DDS)
+#   dds      the one IDL <-> imupos conversion point and the QoS file (with IMUPOS_BUILD_DDS)
+#   runtime  the service runtime's queue and output policy (with IMUPOS_BUILD_DDS)
 add_executable(imupos_unit_tests
   core/sample_gate_test.cpp
   core/stillness_test.cpp
@@ -29,4 +30,5 @@ add_subdirectory(eval)
 add_subdirectory(replay)
 if(IMUPOS_BUILD_DDS)
   add_subdirectory(dds)
+  add_subdirectory(runtime)
 endif()

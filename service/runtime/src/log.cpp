@@ -1,4 +1,4 @@
-#include "imupos/dds/log.hpp"
+#include "imupos/runtime/log.hpp"
 
 #include <atomic>
 #include <cstdarg>
@@ -8,7 +8,7 @@
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <memory>
 
-namespace imupos::dds {
+namespace imupos::runtime {
 namespace {
 std::atomic<int> g_level{static_cast<int>(LogLevel::kInfo)};
 }  // namespace
@@ -65,4 +65,4 @@ void RouteFastDdsLogToStderr(LogLevel level) {
   Log::SetVerbosity(level == LogLevel::kError ? Log::Kind::Error : Log::Kind::Warning);
 }
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -4,10 +4,10 @@
 
 #include <chrono>
 
-#include "imupos/dds/output_policy.hpp"
-#include "imupos/dds/sample_queue.hpp"
+#include "imupos/runtime/output_policy.hpp"
+#include "imupos/runtime/sample_queue.hpp"
 
-namespace imupos::dds {
+namespace imupos::runtime {
 namespace {
 
 QueuedSample Entry(std::uint64_t seq) {
@@ -78,4 +78,4 @@ TEST(OutputPolicy, EverySampleOrDecimated) {
 }
 
 }  // namespace
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -1,8 +1,8 @@
-#include "imupos/dds/output_policy.hpp"
+#include "imupos/runtime/output_policy.hpp"
 
 #include <cmath>
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 OutputPolicyConfig MakeOutputPolicyConfig(double pose_rate_hz, double status_period_s) {
   OutputPolicyConfig config;
@@ -40,4 +40,4 @@ OutputDecision OutputPolicy::Decide(const core::StepResult& result, std::int64_t
 
 void OutputPolicy::Reset() noexcept { *this = OutputPolicy(config_); }
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -1,8 +1,8 @@
-#include "imupos/dds/sample_queue.hpp"
+#include "imupos/runtime/sample_queue.hpp"
 
 #include <algorithm>
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 SampleQueue::SampleQueue(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 1)) {}
 
@@ -54,4 +54,4 @@ void SampleQueue::Wake() {
   ready_.notify_one();
 }
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -17,7 +17,7 @@
 
 #include "imupos/core/types.hpp"
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 // A device id held by value (the IDL bounds it to 15 characters), usable as a hash key without
 // allocating.
@@ -87,4 +87,4 @@ class SampleQueue {
   std::atomic<std::size_t> high_water_{0};
 };
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -7,7 +7,7 @@
 
 #include "imupos/core/types.hpp"
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 struct OutputPolicyConfig {
   // Minimum device-clock time between two poses of a device; 0: a pose for every accepted sample.
@@ -44,4 +44,4 @@ class OutputPolicy {
   std::int64_t last_stillness_t_ns_ = 0;
 };
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

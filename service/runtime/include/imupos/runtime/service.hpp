@@ -15,7 +15,7 @@
 
 #include "imupos/config/config.hpp"
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 // A configuration that the loaded QoS profile cannot honour (e.g. more devices than the profile's
 // max_instances). main() maps it to the configuration exit code.
@@ -50,4 +50,4 @@ class Service {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -1,4 +1,4 @@
-#include "imupos/dds/service.hpp"
+#include "imupos/runtime/service.hpp"
 
 #include <pthread.h>
 #include <algorithm>
@@ -20,13 +20,13 @@
 
 #include "imupos/core/estimator.hpp"
 #include "imupos/dds/convert.hpp"
-#include "imupos/dds/log.hpp"
-#include "imupos/dds/output_policy.hpp"
 #include "imupos/dds/participant.hpp"
-#include "imupos/dds/sample_queue.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/runtime/log.hpp"
+#include "imupos/runtime/output_policy.hpp"
+#include "imupos/runtime/sample_queue.hpp"
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -84,7 +84,7 @@ class ImuListener : public fdds::DataReaderListener {
       entry_.device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
       entry_.writer = ToWriterId(info_.publication_handle);
       entry_.seq = msg_.reading().seq();
-      entry_.sample = ToCore(msg_.reading());
+      entry_.sample = dds::ToCore(msg_.reading());
       entry_.received_ns = SteadyNs();
       queue_->Push(entry_);
     }
@@ -118,7 +118,7 @@ class ImuBatchListener : public fdds::DataReaderListener {
           entry.device = device;
           entry.writer = writer;
           entry.seq = readings[begin + i].seq();
-          entry.sample = ToCore(readings[begin + i]);
+          entry.sample = dds::ToCore(readings[begin + i]);
           entry.received_ns = now_ns;
         }
         queue_->PushMany(entries_.data(), n);
@@ -220,34 +220,38 @@ class Service::Impl {
     devices_.reserve(static_cast<std::size_t>(config_.service.max_devices) * 2);
     refused_.reserve(kMaxRefusedTracked * 2);
 
-    participant_ = std::make_unique<Participant>(config_.service.domain_id,
-                                                 config_.service.dds_profile, "imupos-service");
-    fdds::Topic* imu = participant_->MakeTopic(kImuTopic, new msg::ImuPubSubType());
-    fdds::Topic* batch = participant_->MakeTopic(kImuBatchTopic, new msg::ImuBatchPubSubType());
-    fdds::Topic* pose = participant_->MakeTopic(kPoseTopic, new msg::PosePubSubType());
-    fdds::Topic* bias = participant_->MakeTopic(kBiasTopic, new msg::BiasPubSubType());
+    participant_ = std::make_unique<dds::Participant>(
+        config_.service.domain_id, config_.service.dds_profile, "imupos-service");
+    fdds::Topic* imu = participant_->MakeTopic(dds::kImuTopic, new msg::ImuPubSubType());
+    fdds::Topic* batch =
+        participant_->MakeTopic(dds::kImuBatchTopic, new msg::ImuBatchPubSubType());
+    fdds::Topic* pose = participant_->MakeTopic(dds::kPoseTopic, new msg::PosePubSubType());
+    fdds::Topic* bias = participant_->MakeTopic(dds::kBiasTopic, new msg::BiasPubSubType());
     fdds::Topic* stillness =
-        participant_->MakeTopic(kStillnessTopic, new msg::StillnessPubSubType());
-    fdds::Topic* status = participant_->MakeTopic(kStatusTopic, new msg::ServiceStatusPubSubType());
+        participant_->MakeTopic(dds::kStillnessTopic, new msg::StillnessPubSubType());
+    fdds::Topic* status =
+        participant_->MakeTopic(dds::kStatusTopic, new msg::ServiceStatusPubSubType());
 
-    pose_writer_ = participant_->MakeWriter(pose, kProfilePoseWriter, &pose_matches_,
+    pose_writer_ = participant_->MakeWriter(pose, dds::kProfilePoseWriter, &pose_matches_,
                                             fdds::StatusMask::publication_matched());
-    bias_writer_ = participant_->MakeWriter(bias, kProfileStateWriter);
-    stillness_writer_ = participant_->MakeWriter(stillness, kProfileStateWriter);
-    status_writer_ = participant_->MakeWriter(status, kProfileStatusWriter);
-    CheckInstanceLimit(pose_writer_->get_qos().resource_limits().max_instances, kProfilePoseWriter);
+    bias_writer_ = participant_->MakeWriter(bias, dds::kProfileStateWriter);
+    stillness_writer_ = participant_->MakeWriter(stillness, dds::kProfileStateWriter);
+    status_writer_ = participant_->MakeWriter(status, dds::kProfileStatusWriter);
+    CheckInstanceLimit(pose_writer_->get_qos().resource_limits().max_instances,
+                       dds::kProfilePoseWriter);
     CheckInstanceLimit(bias_writer_->get_qos().resource_limits().max_instances,
-                       kProfileStateWriter);
+                       dds::kProfileStateWriter);
 
     // Readers last: samples may arrive as soon as they exist, and the worker is not running yet
     // (they wait in the queue).
-    imu_reader_ = participant_->MakeReader(imu, kProfileImuReader, &imu_listener_,
+    imu_reader_ = participant_->MakeReader(imu, dds::kProfileImuReader, &imu_listener_,
                                            fdds::StatusMask::data_available());
-    CheckInstanceLimit(imu_reader_->get_qos().resource_limits().max_instances, kProfileImuReader);
-    batch_reader_ = participant_->MakeReader(batch, kProfileImuBatchReader, &batch_listener_,
+    CheckInstanceLimit(imu_reader_->get_qos().resource_limits().max_instances,
+                       dds::kProfileImuReader);
+    batch_reader_ = participant_->MakeReader(batch, dds::kProfileImuBatchReader, &batch_listener_,
                                              fdds::StatusMask::data_available());
     CheckInstanceLimit(batch_reader_->get_qos().resource_limits().max_instances,
-                       kProfileImuBatchReader);
+                       dds::kProfileImuBatchReader);
     start_ns_ = SteadyNs();
   }
 
@@ -395,16 +399,16 @@ class Service::Impl {
     }
     const OutputDecision out = slot->policy.Decide(result, entry.sample.t_ns);
     if (out.pose) {
-      ToMsg(slot->estimator.pose(), entry.seq, &slot->pose_msg);
+      dds::ToMsg(slot->estimator.pose(), entry.seq, &slot->pose_msg);
       Write(pose_writer_, &slot->pose_msg);
       ++slot->poses_published;
     }
     if (out.bias) {
-      ToMsg(slot->estimator.bias(), entry.seq, entry.sample.t_ns, &slot->bias_msg);
+      dds::ToMsg(slot->estimator.bias(), entry.seq, entry.sample.t_ns, &slot->bias_msg);
       Write(bias_writer_, &slot->bias_msg);
     }
     if (out.stillness) {
-      ToMsg(slot->estimator.stillness(), entry.seq, entry.sample.t_ns, &slot->stillness_msg);
+      dds::ToMsg(slot->estimator.stillness(), entry.seq, entry.sample.t_ns, &slot->stillness_msg);
       Write(stillness_writer_, &slot->stillness_msg);
     }
   }
@@ -541,9 +545,9 @@ class Service::Impl {
   SampleQueue queue_;
   ImuListener imu_listener_;
   ImuBatchListener batch_listener_;
-  MatchLogger pose_matches_{kPoseTopic};
+  MatchLogger pose_matches_{dds::kPoseTopic};
   // After the listeners: destroyed (with every reader) before them.
-  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<dds::Participant> participant_;
   fdds::DataWriter* pose_writer_ = nullptr;
   fdds::DataWriter* bias_writer_ = nullptr;
   fdds::DataWriter* stillness_writer_ = nullptr;
@@ -576,4 +580,4 @@ void Service::Start() { impl_->Start(); }
 
 void Service::Stop() { impl_->Stop(); }
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-namespace imupos::dds {
+namespace imupos::runtime {
 
 enum class LogLevel : int { kError = 0, kWarn = 1, kInfo = 2, kDebug = 3 };
 
@@ -24,4 +24,4 @@ void Log(LogLevel level, const char* format, ...) __attribute__((format(printf, 
 // Routes Fast DDS's own log (warnings and errors) to stderr instead of stdout.
 void RouteFastDdsLogToStderr(LogLevel level);
 
-}  // namespace imupos::dds
+}  // namespace imupos::runtime

@@ -1,0 +1,16 @@
+# imupos::runtime — the service runtime over imupos::dds: the Service (its DDS entities, listeners
+# and worker thread), the hand-over queue, the output policy and the service's logging. Only
+# imupos-service and what exercises its parts (tests, the bench relay) link it; clients link
+# imupos::dds alone.
+find_package(Threads REQUIRED)
+
+add_library(imupos_runtime
+  src/log.cpp
+  src/output_policy.cpp
+  src/sample_queue.cpp
+  src/service.cpp)
+add_library(imupos::runtime ALIAS imupos_runtime)
+target_include_directories(imupos_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imupos_runtime
+  PUBLIC imupos::dds imupos::core imupos::config
+  PRIVATE imupos::build_flags Threads::Threads)
