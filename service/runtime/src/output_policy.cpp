@@ -6,9 +6,11 @@ namespace imupos::runtime {
 
 OutputPolicyConfig MakeOutputPolicyConfig(double pose_rate_hz, double status_period_s) {
   OutputPolicyConfig config;
+  // kNsPerS / rate rounded once (SToNs(1 / rate) would round twice).
   config.pose_period_ns =
-      pose_rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / pose_rate_hz)) : 0;
-  config.stillness_period_ns = static_cast<std::int64_t>(std::llround(status_period_s * 1e9));
+      pose_rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(core::kNsPerS / pose_rate_hz))
+                         : 0;
+  config.stillness_period_ns = core::SToNs(status_period_s);
   return config;
 }
 

@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
-#include <ctime>
 #include <fastdds/dds/core/status/SampleRejectedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -47,9 +46,9 @@ std::int64_t SteadyNs() {
 }
 
 std::int64_t WallNs() {
-  timespec now{};
-  clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 WriterId ToWriterId(const fdds::InstanceHandle_t& handle) {
@@ -293,8 +292,8 @@ class Service::Impl {
     pthread_setname_np(pthread_self(), "imupos-worker");
     PublishStatus(SteadyNs());
     auto next_housekeeping = SteadyClock::now();
-    std::int64_t next_status_ns =
-        SteadyNs() + static_cast<std::int64_t>(config_.service.status_period_s * 1e9);
+    const std::int64_t status_period_ns = core::SToNs(config_.service.status_period_s);
+    std::int64_t next_status_ns = SteadyNs() + status_period_ns;
     while (!stop_.load()) {
       const std::size_t n = queue_.PopUntil(&pop_buffer_, next_housekeeping);
       for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
@@ -304,8 +303,7 @@ class Service::Impl {
         Housekeeping(now_ns);
         if (now_ns >= next_status_ns) {
           PublishStatus(now_ns);
-          next_status_ns =
-              now_ns + static_cast<std::int64_t>(config_.service.status_period_s * 1e9);
+          next_status_ns = now_ns + status_period_ns;
         }
         next_housekeeping = now + kHousekeepingPeriod;
       }
@@ -425,8 +423,8 @@ class Service::Impl {
   }
 
   void Housekeeping(std::int64_t now_ns) {
-    const auto stale_ns = static_cast<std::int64_t>(config_.service.stale_after_s * 1e9);
-    const auto release_ns = static_cast<std::int64_t>(config_.service.release_after_s * 1e9);
+    const std::int64_t stale_ns = core::SToNs(config_.service.stale_after_s);
+    const std::int64_t release_ns = core::SToNs(config_.service.release_after_s);
     for (auto it = devices_.begin(); it != devices_.end();) {
       DeviceSlot& slot = *it->second;
       const std::int64_t silent_ns = now_ns - slot.last_received_ns;
@@ -438,7 +436,7 @@ class Service::Impl {
       if (!slot.stale && silent_ns > stale_ns) {
         slot.stale = true;
         Log(LogLevel::kWarn, "device %s: stale (no sample for %.1f s)", slot.key.c_str(),
-            static_cast<double>(silent_ns) * 1e-9);
+            core::NsToS(silent_ns));
       }
       ++it;
     }
@@ -465,7 +463,7 @@ class Service::Impl {
     msg::ServiceStatus& s = status_msg_;
     s.service_id(options_.service_id);
     s.stamp_ns(WallNs());
-    s.uptime_s(static_cast<double>(now_ns - start_ns_) * 1e-9);
+    s.uptime_s(core::NsToS(now_ns - start_ns_));
     s.max_devices(static_cast<std::uint32_t>(config_.service.max_devices));
     s.devices_active(static_cast<std::uint32_t>(devices_.size()));
     s.devices_created(devices_created_);
@@ -501,7 +499,7 @@ class Service::Impl {
       msg::DeviceStatus d;
       d.device_id(slot.key.c_str());
       d.stale(slot.stale);
-      d.last_sample_age_s(static_cast<double>(now_ns - slot.last_received_ns) * 1e-9);
+      d.last_sample_age_s(core::NsToS(now_ns - slot.last_received_ns));
       d.last_t_ns(slot.last_t_ns);
       d.received(c.received);
       d.accepted(c.accepted);
