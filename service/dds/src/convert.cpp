@@ -1,5 +1,7 @@
 #include "imupos/dds/convert.hpp"
 
+#include <algorithm>
+
 namespace imupos::dds {
 namespace {
 
@@ -20,6 +22,14 @@ void ToMsg(const Eigen::Quaterniond& q, msg::Quaternion* out) {
 
 // Eigen's (w, x, y, z) constructor: the storage order inside Eigen is x, y, z, w.
 Eigen::Quaterniond ToCore(const msg::Quaternion& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+
+std::uint64_t& Rejected(core::SampleCounters& counters, core::SampleVerdict verdict) {
+  return counters.rejected[static_cast<std::size_t>(verdict)];
+}
+
+std::uint64_t Rejected(const core::SampleCounters& counters, core::SampleVerdict verdict) {
+  return counters.rejected[static_cast<std::size_t>(verdict)];
+}
 
 }  // namespace
 
@@ -143,6 +153,109 @@ core::StillnessInfo ToCore(const msg::Stillness& stillness) {
   out.threshold = stillness.threshold();
   out.time_in_state_s = stillness.time_in_state_s();
   out.transitions = stillness.transitions();
+  return out;
+}
+
+void ToMsg(const DeviceStatus& status, msg::DeviceStatus* out) {
+  out->device_id(status.device_id);
+  out->stale(status.stale);
+  out->last_sample_age_s(status.last_sample_age_s);
+  out->last_t_ns(status.last_t_ns);
+  const core::SampleCounters& c = status.samples;
+  out->received(c.received);
+  out->accepted(c.accepted);
+  out->rejected_non_finite(Rejected(c, core::SampleVerdict::kNonFinite));
+  out->rejected_out_of_range(Rejected(c, core::SampleVerdict::kOutOfRange));
+  out->rejected_time_backwards(Rejected(c, core::SampleVerdict::kTimeBackwards));
+  out->rejected_duplicate(Rejected(c, core::SampleVerdict::kDuplicate));
+  out->time_gaps(c.gaps);
+  out->realignments(c.realignments);
+  out->seq_gaps(status.stream.seq_gaps);
+  out->seq_missing(status.stream.seq_missing);
+  out->seq_out_of_order(status.stream.seq_out_of_order);
+  out->writer_changes(status.stream.writer_changes);
+  out->resets(status.stream.resets);
+  out->poses_published(status.poses_published);
+}
+
+DeviceStatus FromMsg(const msg::DeviceStatus& status) {
+  DeviceStatus out;
+  out.device_id = status.device_id().to_string();
+  out.stale = status.stale();
+  out.last_sample_age_s = status.last_sample_age_s();
+  out.last_t_ns = status.last_t_ns();
+  core::SampleCounters& c = out.samples;
+  c.received = status.received();
+  c.accepted = status.accepted();
+  Rejected(c, core::SampleVerdict::kNonFinite) = status.rejected_non_finite();
+  Rejected(c, core::SampleVerdict::kOutOfRange) = status.rejected_out_of_range();
+  Rejected(c, core::SampleVerdict::kTimeBackwards) = status.rejected_time_backwards();
+  Rejected(c, core::SampleVerdict::kDuplicate) = status.rejected_duplicate();
+  c.gaps = status.time_gaps();
+  c.realignments = status.realignments();
+  out.stream.seq_gaps = status.seq_gaps();
+  out.stream.seq_missing = status.seq_missing();
+  out.stream.seq_out_of_order = status.seq_out_of_order();
+  out.stream.writer_changes = status.writer_changes();
+  out.stream.resets = status.resets();
+  out.poses_published = status.poses_published();
+  return out;
+}
+
+void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
+  out->service_id(status.service_id);
+  out->stamp_ns(status.stamp_ns);
+  out->uptime_s(status.uptime_s);
+  out->max_devices(status.max_devices);
+  out->devices_active(status.devices_active);
+  out->devices_stale(status.devices_stale);
+  out->devices_created(status.devices_created);
+  out->devices_released(status.devices_released);
+  out->devices_refused(status.devices_refused);
+  out->samples_refused(status.samples_refused);
+  out->samples_bad_device_id(status.samples_bad_device_id);
+  out->samples_queue_overflow(status.samples_queue_overflow);
+  out->queue_capacity(status.queue_capacity);
+  out->queue_high_water(status.queue_high_water);
+  out->dds_samples_lost(status.dds_samples_lost);
+  out->dds_samples_rejected(status.dds_samples_rejected);
+  out->received_total(status.received_total);
+  out->accepted_total(status.accepted_total);
+  out->rejected_total(status.rejected_total);
+  out->seq_missing_total(status.seq_missing_total);
+  out->poses_published_total(status.poses_published_total);
+  out->publish_errors(status.publish_errors);
+  const std::size_t n = std::min(status.devices.size(), kMaxStatusDevices);
+  out->devices().resize(n);
+  for (std::size_t i = 0; i < n; ++i) ToMsg(status.devices[i], &out->devices()[i]);
+}
+
+ServiceStatus FromMsg(const msg::ServiceStatus& status) {
+  ServiceStatus out;
+  out.service_id = status.service_id().to_string();
+  out.stamp_ns = status.stamp_ns();
+  out.uptime_s = status.uptime_s();
+  out.max_devices = status.max_devices();
+  out.devices_active = status.devices_active();
+  out.devices_stale = status.devices_stale();
+  out.devices_created = status.devices_created();
+  out.devices_released = status.devices_released();
+  out.devices_refused = status.devices_refused();
+  out.samples_refused = status.samples_refused();
+  out.samples_bad_device_id = status.samples_bad_device_id();
+  out.samples_queue_overflow = status.samples_queue_overflow();
+  out.queue_capacity = status.queue_capacity();
+  out.queue_high_water = status.queue_high_water();
+  out.dds_samples_lost = status.dds_samples_lost();
+  out.dds_samples_rejected = status.dds_samples_rejected();
+  out.received_total = status.received_total();
+  out.accepted_total = status.accepted_total();
+  out.rejected_total = status.rejected_total();
+  out.seq_missing_total = status.seq_missing_total();
+  out.poses_published_total = status.poses_published_total();
+  out.publish_errors = status.publish_errors();
+  out.devices.reserve(status.devices().size());
+  for (const msg::DeviceStatus& d : status.devices()) out.devices.push_back(FromMsg(d));
   return out;
 }
 

@@ -20,6 +20,7 @@
 #include "imupos/core/estimator.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
+#include "imupos/dds/status.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
 #include "imupos/runtime/log.hpp"
 #include "imupos/runtime/output_policy.hpp"
@@ -64,10 +65,6 @@ void Accumulate(const core::SampleCounters& from, core::SampleCounters* into) {
   for (std::size_t i = 0; i < core::kSampleVerdictCount; ++i) into->rejected[i] += from.rejected[i];
   into->gaps += from.gaps;
   into->realignments += from.realignments;
-}
-
-std::uint64_t Rejected(const core::SampleCounters& counters, core::SampleVerdict verdict) {
-  return counters.rejected[static_cast<std::size_t>(verdict)];
 }
 
 // Takes single readings off imupos/imu on Fast DDS's threads and queues them. Nothing else.
@@ -218,6 +215,10 @@ class Service::Impl {
     pop_buffer_.resize(kPopBatch);
     devices_.reserve(static_cast<std::size_t>(config_.service.max_devices) * 2);
     refused_.reserve(kMaxRefusedTracked * 2);
+    status_.service_id = options_.service_id;
+    // On this thread: the worker's status assembly allocates nothing for its own list.
+    status_.devices.reserve(
+        std::min(static_cast<std::size_t>(config_.service.max_devices), dds::kMaxStatusDevices));
 
     participant_ = std::make_unique<dds::Participant>(
         config_.service.domain_id, config_.service.dds_profile, "imupos-service");
@@ -460,20 +461,32 @@ class Service::Impl {
   }
 
   void PublishStatus(std::int64_t now_ns) {
-    msg::ServiceStatus& s = status_msg_;
-    s.service_id(options_.service_id);
-    s.stamp_ns(WallNs());
-    s.uptime_s(core::NsToS(now_ns - start_ns_));
-    s.max_devices(static_cast<std::uint32_t>(config_.service.max_devices));
-    s.devices_active(static_cast<std::uint32_t>(devices_.size()));
-    s.devices_created(devices_created_);
-    s.devices_released(devices_released_);
-    s.devices_refused(refused_.size());
-    s.samples_refused(samples_refused_);
-    s.samples_bad_device_id(samples_bad_device_id_);
-    s.samples_queue_overflow(queue_.overflow_count());
-    s.queue_capacity(static_cast<std::uint32_t>(queue_.capacity()));
-    s.queue_high_water(static_cast<std::uint32_t>(queue_.high_water()));
+    FillServiceCounts(now_ns);
+    FillInputReaderCounts();
+    FillDevices(now_ns);
+    status_.publish_errors = publish_errors_;
+    dds::ToMsg(status_, &status_msg_);
+    Write(status_writer_, &status_msg_);
+  }
+
+  void FillServiceCounts(std::int64_t now_ns) {
+    dds::ServiceStatus& s = status_;
+    s.stamp_ns = WallNs();
+    s.uptime_s = core::NsToS(now_ns - start_ns_);
+    s.max_devices = static_cast<std::uint32_t>(config_.service.max_devices);
+    s.devices_active = static_cast<std::uint32_t>(devices_.size());
+    s.devices_created = devices_created_;
+    s.devices_released = devices_released_;
+    s.devices_refused = refused_.size();
+    s.samples_refused = samples_refused_;
+    s.samples_bad_device_id = samples_bad_device_id_;
+    s.samples_queue_overflow = queue_.overflow_count();
+    s.queue_capacity = static_cast<std::uint32_t>(queue_.capacity());
+    s.queue_high_water = static_cast<std::uint32_t>(queue_.high_water());
+  }
+
+  // Fast DDS's own losses and rejections on the way in (SampleLost, SampleRejected).
+  void FillInputReaderCounts() {
     std::uint64_t lost = 0;
     std::uint64_t rejected = 0;
     for (fdds::DataReader* reader : {imu_reader_, batch_reader_}) {
@@ -486,54 +499,52 @@ class Service::Impl {
         rejected += rejected_status.total_count;
       }
     }
-    s.dds_samples_lost(lost);
-    s.dds_samples_rejected(rejected);
+    status_.dds_samples_lost = lost;
+    status_.dds_samples_rejected = rejected;
+  }
 
+  // Every device held (at most the IDL bound, sorted by id) and the totals over every device
+  // ever seen.
+  void FillDevices(std::int64_t now_ns) {
     ReleasedTotals totals = released_;
     std::uint32_t stale = 0;
-    auto& list = s.devices();
+    auto& list = status_.devices;
     list.clear();
     for (const auto& [key, slot_ptr] : devices_) {
-      const DeviceSlot& slot = *slot_ptr;
-      const core::SampleCounters c = slot.counters();
-      msg::DeviceStatus d;
-      d.device_id(slot.key.c_str());
-      d.stale(slot.stale);
-      d.last_sample_age_s(core::NsToS(now_ns - slot.last_received_ns));
-      d.last_t_ns(slot.last_t_ns);
-      d.received(c.received);
-      d.accepted(c.accepted);
-      d.rejected_non_finite(Rejected(c, core::SampleVerdict::kNonFinite));
-      d.rejected_out_of_range(Rejected(c, core::SampleVerdict::kOutOfRange));
-      d.rejected_time_backwards(Rejected(c, core::SampleVerdict::kTimeBackwards));
-      d.rejected_duplicate(Rejected(c, core::SampleVerdict::kDuplicate));
-      d.time_gaps(c.gaps);
-      d.realignments(c.realignments);
-      d.seq_gaps(slot.seq_gaps);
-      d.seq_missing(slot.seq_missing);
-      d.seq_out_of_order(slot.seq_out_of_order);
-      d.writer_changes(slot.writer_changes);
-      d.resets(slot.resets);
-      d.poses_published(slot.poses_published);
-      totals.received += c.received;
-      totals.accepted += c.accepted;
-      totals.rejected += c.rejected_total();
-      totals.seq_missing += slot.seq_missing;
-      totals.poses_published += slot.poses_published;
-      if (slot.stale) ++stale;
-      if (list.size() < 1024) list.push_back(d);  // the IDL bound
+      dds::DeviceStatus d = DeviceStatusOf(*slot_ptr, now_ns);
+      totals.received += d.samples.received;
+      totals.accepted += d.samples.accepted;
+      totals.rejected += d.samples.rejected_total();
+      totals.seq_missing += d.stream.seq_missing;
+      totals.poses_published += d.poses_published;
+      if (d.stale) ++stale;
+      if (list.size() < dds::kMaxStatusDevices) list.push_back(std::move(d));
     }
-    std::sort(list.begin(), list.end(), [](const msg::DeviceStatus& a, const msg::DeviceStatus& b) {
-      return std::strcmp(a.device_id().c_str(), b.device_id().c_str()) < 0;
+    std::sort(list.begin(), list.end(), [](const dds::DeviceStatus& a, const dds::DeviceStatus& b) {
+      return a.device_id < b.device_id;
     });
-    s.devices_stale(stale);
-    s.received_total(totals.received);
-    s.accepted_total(totals.accepted);
-    s.rejected_total(totals.rejected);
-    s.seq_missing_total(totals.seq_missing);
-    s.poses_published_total(totals.poses_published);
-    s.publish_errors(publish_errors_);
-    Write(status_writer_, &s);
+    status_.devices_stale = stale;
+    status_.received_total = totals.received;
+    status_.accepted_total = totals.accepted;
+    status_.rejected_total = totals.rejected;
+    status_.seq_missing_total = totals.seq_missing;
+    status_.poses_published_total = totals.poses_published;
+  }
+
+  static dds::DeviceStatus DeviceStatusOf(const DeviceSlot& slot, std::int64_t now_ns) {
+    dds::DeviceStatus d;
+    d.device_id = slot.key.view();
+    d.stale = slot.stale;
+    d.last_sample_age_s = core::NsToS(now_ns - slot.last_received_ns);
+    d.last_t_ns = slot.last_t_ns;
+    d.samples = slot.counters();
+    d.stream.seq_gaps = slot.seq_gaps;
+    d.stream.seq_missing = slot.seq_missing;
+    d.stream.seq_out_of_order = slot.seq_out_of_order;
+    d.stream.writer_changes = slot.writer_changes;
+    d.stream.resets = slot.resets;
+    d.poses_published = slot.poses_published;
+    return d;
   }
 
   const config::Config config_;
@@ -566,6 +577,7 @@ class Service::Impl {
   std::uint64_t samples_bad_device_id_ = 0;
   std::uint64_t publish_errors_ = 0;
   std::int64_t start_ns_ = 0;
+  dds::ServiceStatus status_;
   msg::ServiceStatus status_msg_;
 };
 

@@ -1,5 +1,5 @@
-// Round trips through the one IDL <-> core conversion point (imupos/dds/convert.hpp), and through
-// CDR serialisation, so that every double reaches a subscriber bit for bit.
+// Round trips through the one IDL <-> imupos conversion point (imupos/dds/convert.hpp), and
+// through CDR serialisation, so that every double reaches a subscriber bit for bit.
 #include <gtest/gtest.h>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -157,6 +157,147 @@ TEST(Convert, StillnessRoundTrip) {
     EXPECT_TRUE(Same(r.time_in_state_s, s.time_in_state_s));
     EXPECT_EQ(r.transitions, s.transitions);
   }
+}
+
+std::uint64_t& Rejected(core::SampleCounters& c, core::SampleVerdict verdict) {
+  return c.rejected[static_cast<std::size_t>(verdict)];
+}
+
+// A device status whose every counter differs from the others (a swapped pair would show).
+DeviceStatus MakeDeviceStatus(const std::string& id, std::uint64_t base) {
+  DeviceStatus d;
+  d.device_id = id;
+  d.stale = base % 2 == 1;
+  d.last_sample_age_s = base == 0 ? kSubnormal : kOdd * static_cast<double>(base);
+  d.last_t_ns = -static_cast<std::int64_t>(base) * 1'000'000'007;
+  d.samples.received = base + 1;
+  d.samples.accepted = base + 2;
+  Rejected(d.samples, core::SampleVerdict::kNonFinite) = base + 3;
+  Rejected(d.samples, core::SampleVerdict::kOutOfRange) = base + 4;
+  Rejected(d.samples, core::SampleVerdict::kTimeBackwards) = base + 5;
+  Rejected(d.samples, core::SampleVerdict::kDuplicate) = base + 6;
+  d.samples.gaps = base + 7;
+  d.samples.realignments = base + 8;
+  d.stream.seq_gaps = base + 9;
+  d.stream.seq_missing = base + 10;
+  d.stream.seq_out_of_order = base + 11;
+  d.stream.writer_changes = base + 12;
+  d.stream.resets = base + 13;
+  d.poses_published = std::numeric_limits<std::uint64_t>::max() - base;
+  return d;
+}
+
+void ExpectSame(const DeviceStatus& r, const DeviceStatus& d) {
+  EXPECT_EQ(r.device_id, d.device_id);
+  EXPECT_EQ(r.stale, d.stale);
+  EXPECT_TRUE(Same(r.last_sample_age_s, d.last_sample_age_s));
+  EXPECT_EQ(r.last_t_ns, d.last_t_ns);
+  EXPECT_EQ(r.samples.received, d.samples.received);
+  EXPECT_EQ(r.samples.accepted, d.samples.accepted);
+  EXPECT_EQ(r.samples.rejected, d.samples.rejected);
+  EXPECT_EQ(r.samples.gaps, d.samples.gaps);
+  EXPECT_EQ(r.samples.realignments, d.samples.realignments);
+  EXPECT_EQ(r.stream.seq_gaps, d.stream.seq_gaps);
+  EXPECT_EQ(r.stream.seq_missing, d.stream.seq_missing);
+  EXPECT_EQ(r.stream.seq_out_of_order, d.stream.seq_out_of_order);
+  EXPECT_EQ(r.stream.writer_changes, d.stream.writer_changes);
+  EXPECT_EQ(r.stream.resets, d.stream.resets);
+  EXPECT_EQ(r.poses_published, d.poses_published);
+}
+
+ServiceStatus MakeServiceStatus() {
+  ServiceStatus s;
+  s.service_id = "imupos-east-07";
+  s.stamp_ns = 1'767'225'600'123'456'789;
+  s.uptime_s = kOdd;
+  s.max_devices = 64;
+  s.devices_active = 2;
+  s.devices_stale = 1;
+  s.devices_created = 101;
+  s.devices_released = 99;
+  s.devices_refused = 3;
+  s.samples_refused = 104;
+  s.samples_bad_device_id = 105;
+  s.samples_queue_overflow = 106;
+  s.queue_capacity = 16384;
+  s.queue_high_water = 16383;
+  s.dds_samples_lost = 107;
+  s.dds_samples_rejected = 108;
+  s.received_total = 109;
+  s.accepted_total = 110;
+  s.rejected_total = 111;
+  s.seq_missing_total = 112;
+  s.poses_published_total = 113;
+  s.publish_errors = 114;
+  s.devices = {MakeDeviceStatus("alpha", 0), MakeDeviceStatus("0123456789abcde", 100)};
+  return s;
+}
+
+TEST(Convert, ServiceStatusRoundTrip) {
+  const ServiceStatus s = MakeServiceStatus();
+  msg::ServiceStatus m;
+  ToMsg(s, &m);
+  const ServiceStatus r = FromMsg(ThroughCdr<msg::ServiceStatusPubSubType>(m));
+  EXPECT_EQ(r.service_id, s.service_id);
+  EXPECT_EQ(r.stamp_ns, s.stamp_ns);
+  EXPECT_TRUE(Same(r.uptime_s, s.uptime_s));
+  EXPECT_EQ(r.max_devices, s.max_devices);
+  EXPECT_EQ(r.devices_active, s.devices_active);
+  EXPECT_EQ(r.devices_stale, s.devices_stale);
+  EXPECT_EQ(r.devices_created, s.devices_created);
+  EXPECT_EQ(r.devices_released, s.devices_released);
+  EXPECT_EQ(r.devices_refused, s.devices_refused);
+  EXPECT_EQ(r.samples_refused, s.samples_refused);
+  EXPECT_EQ(r.samples_bad_device_id, s.samples_bad_device_id);
+  EXPECT_EQ(r.samples_queue_overflow, s.samples_queue_overflow);
+  EXPECT_EQ(r.queue_capacity, s.queue_capacity);
+  EXPECT_EQ(r.queue_high_water, s.queue_high_water);
+  EXPECT_EQ(r.dds_samples_lost, s.dds_samples_lost);
+  EXPECT_EQ(r.dds_samples_rejected, s.dds_samples_rejected);
+  EXPECT_EQ(r.received_total, s.received_total);
+  EXPECT_EQ(r.accepted_total, s.accepted_total);
+  EXPECT_EQ(r.rejected_total, s.rejected_total);
+  EXPECT_EQ(r.seq_missing_total, s.seq_missing_total);
+  EXPECT_EQ(r.poses_published_total, s.poses_published_total);
+  EXPECT_EQ(r.publish_errors, s.publish_errors);
+  ASSERT_EQ(r.devices.size(), s.devices.size());
+  for (std::size_t i = 0; i < s.devices.size(); ++i) ExpectSame(r.devices[i], s.devices[i]);
+}
+
+TEST(Convert, DeviceStatusCountersLandInTheirIdlFields) {
+  // The rejection reasons are an array in the core and named fields in the IDL.
+  const DeviceStatus d = MakeDeviceStatus("dev", 20);
+  msg::DeviceStatus m;
+  ToMsg(d, &m);
+  EXPECT_EQ(m.received(), 21u);
+  EXPECT_EQ(m.accepted(), 22u);
+  EXPECT_EQ(m.rejected_non_finite(), 23u);
+  EXPECT_EQ(m.rejected_out_of_range(), 24u);
+  EXPECT_EQ(m.rejected_time_backwards(), 25u);
+  EXPECT_EQ(m.rejected_duplicate(), 26u);
+  EXPECT_EQ(m.time_gaps(), 27u);
+  EXPECT_EQ(m.realignments(), 28u);
+  EXPECT_EQ(m.seq_gaps(), 29u);
+  EXPECT_EQ(m.seq_missing(), 30u);
+  EXPECT_EQ(m.seq_out_of_order(), 31u);
+  EXPECT_EQ(m.writer_changes(), 32u);
+  EXPECT_EQ(m.resets(), 33u);
+  ExpectSame(FromMsg(m), d);
+}
+
+TEST(Convert, ServiceStatusReusesItsDeviceListAndKeepsTheIdlBound) {
+  ServiceStatus s = MakeServiceStatus();
+  msg::ServiceStatus m;
+  ToMsg(s, &m);
+  ASSERT_EQ(m.devices().size(), 2u);
+  s.devices.resize(1);
+  ToMsg(s, &m);  // fewer devices than last time: the list shrinks
+  ASSERT_EQ(m.devices().size(), 1u);
+  EXPECT_EQ(m.devices()[0].device_id().to_string(), "alpha");
+  s.devices.assign(kMaxStatusDevices + 1, MakeDeviceStatus("many", 1));
+  ToMsg(s, &m);
+  EXPECT_EQ(m.devices().size(), kMaxStatusDevices);
+  EXPECT_EQ(FromMsg(ThroughCdr<msg::ServiceStatusPubSubType>(m)).devices.size(), kMaxStatusDevices);
 }
 
 TEST(Convert, DeviceIdBoundIsTheSmallStringBuffer) {

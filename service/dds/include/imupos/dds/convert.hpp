@@ -1,11 +1,13 @@
-// The one conversion point between the generated IDL types (imupos::msg, idl/imupos.idl) and the
-// core's types (imupos::core). Nothing else in imupos copies a field from one to the other.
-// Every function is allocation-free and never throws: the service calls them per sample.
+// The one conversion point between the generated IDL types (imupos::msg, idl/imupos.idl) and
+// imupos's own types: the core's (imupos::core) and the service status (status.hpp). Nothing else
+// in imupos copies a field from one to the other. Nothing here throws; the sample and output
+// conversions are allocation-free (the service calls them per sample).
 #pragma once
 
 #include <cstdint>
 
 #include "imupos/core/types.hpp"
+#include "imupos/dds/status.hpp"
 #include "imupos/idl/imupos.h"
 
 namespace imupos::dds {
@@ -37,5 +39,14 @@ core::BiasEstimate ToCore(const msg::Bias& bias);
 void ToMsg(const core::StillnessInfo& stillness, std::uint64_t source_seq, std::int64_t t_ns,
            msg::Stillness* out);
 core::StillnessInfo ToCore(const msg::Stillness& stillness);
+
+// --- Status: once per status period, not per sample. ToMsg reuses out's device list (no
+// allocation once it has held as many devices); FromMsg builds a new ServiceStatus. ---
+void ToMsg(const DeviceStatus& status, msg::DeviceStatus* out);
+DeviceStatus FromMsg(const msg::DeviceStatus& status);
+
+// Devices beyond kMaxStatusDevices (the IDL bound) are left out.
+void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out);
+ServiceStatus FromMsg(const msg::ServiceStatus& status);
 
 }  // namespace imupos::dds

@@ -1,0 +1,70 @@
+// The service's status as plain C++ values: what imupos/status carries (msg::ServiceStatus and
+// msg::DeviceStatus, idl/imupos.idl; docs/topics.md says what each counter means). The service
+// fills these and convert.hpp turns them into the message and back, so that a client (a status
+// viewer, a health check) reads the same values without touching the generated types.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "imupos/core/types.hpp"
+
+namespace imupos::dds {
+
+// The IDL bound of ServiceStatus::devices (sequence<DeviceStatus, 1024>).
+constexpr std::size_t kMaxStatusDevices = 1024;
+
+// What a device's stream of readings showed before the estimator, from its sequence numbers and
+// writers.
+struct StreamCounters {
+  std::uint64_t seq_gaps = 0;          // jumps forward in seq (events)
+  std::uint64_t seq_missing = 0;       // readings those jumps skipped
+  std::uint64_t seq_out_of_order = 0;  // seq not above the last one of the same writer
+  std::uint64_t writer_changes = 0;    // a new writer took over the device (publisher restart)
+  std::uint64_t resets = 0;  // ... with its clock not after the last accepted reading: the
+                             // estimator started over
+};
+
+// One device held by the service. Counts since the device was first seen.
+struct DeviceStatus {
+  std::string device_id;           // at most kMaxDeviceIdLength characters: no allocation
+  bool stale = false;              // silent for longer than service.stale_after_s
+  double last_sample_age_s = 0.0;  // service-clock time since its last reading arrived
+  std::int64_t last_t_ns = 0;      // device time of that reading
+  // What the estimator counted: received, accepted, rejected by reason, time gaps and
+  // re-alignments (over every estimator the device had: resets included).
+  core::SampleCounters samples;
+  StreamCounters stream;
+  std::uint64_t poses_published = 0;
+};
+
+// The whole service. Totals cover every device ever seen, released ones included.
+struct ServiceStatus {
+  std::string service_id;
+  std::int64_t stamp_ns = 0;  // wall clock (UTC) when published
+  double uptime_s = 0.0;
+  std::uint32_t max_devices = 0;
+  std::uint32_t devices_active = 0;
+  std::uint32_t devices_stale = 0;
+  std::uint64_t devices_created = 0;
+  std::uint64_t devices_released = 0;
+  std::uint64_t devices_refused = 0;  // distinct ids refused (max_devices reached)
+  std::uint64_t samples_refused = 0;  // readings of refused devices
+  std::uint64_t samples_bad_device_id = 0;
+  std::uint64_t samples_queue_overflow = 0;
+  std::uint32_t queue_capacity = 0;
+  std::uint32_t queue_high_water = 0;
+  std::uint64_t dds_samples_lost = 0;      // SampleLostStatus of the input readers
+  std::uint64_t dds_samples_rejected = 0;  // SampleRejectedStatus of the input readers
+  std::uint64_t received_total = 0;
+  std::uint64_t accepted_total = 0;
+  std::uint64_t rejected_total = 0;
+  std::uint64_t seq_missing_total = 0;
+  std::uint64_t poses_published_total = 0;
+  std::uint64_t publish_errors = 0;
+  std::vector<DeviceStatus> devices;  // every device held, by device_id; at most kMaxStatusDevices
+};
+
+}  // namespace imupos::dds
