@@ -1,10 +1,12 @@
 # imupos::runtime — the service runtime over imupos::dds: the Service (its DDS entities, listeners
-# and worker thread), the hand-over queue, the output policy and the service's logging. Only
-# imupos-service and what exercises its parts (tests, the bench relay) link it; clients link
-# imupos::dds alone.
+# and worker thread), the hand-over queue, the per-device bookkeeping, the output policy and the
+# service's logging. Only imupos-service and what exercises its parts (tests, the bench relay)
+# link it; clients link imupos::dds alone.
 find_package(Threads REQUIRED)
 
 add_library(imupos_runtime
+  src/device_registry.cpp
+  src/device_tracker.cpp
   src/log.cpp
   src/output_policy.cpp
   src/sample_queue.cpp

@@ -10,7 +10,8 @@
 #   replay   imupos-replay on malformed input
 #   support  the test support's own readers (the loopback guard's /proc parsers)
 #   dds      the one IDL <-> imupos conversion point and the QoS file (with IMUPOS_BUILD_DDS)
-#   runtime  the service runtime's queue and output policy (with IMUPOS_BUILD_DDS)
+#   runtime  the service runtime's queue, output policy and per-device bookkeeping (with
+#            IMUPOS_BUILD_DDS)
 add_executable(imupos_unit_tests
   core/sample_gate_test.cpp
   core/stillness_test.cpp

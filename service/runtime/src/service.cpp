@@ -13,8 +13,6 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <mutex>
 #include <thread>
-#include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "imupos/core/estimator.hpp"
@@ -22,6 +20,7 @@
 #include "imupos/dds/participant.hpp"
 #include "imupos/dds/status.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "imupos/runtime/device_registry.hpp"
 #include "imupos/runtime/log.hpp"
 #include "imupos/runtime/output_policy.hpp"
 #include "imupos/runtime/sample_queue.hpp"
@@ -38,8 +37,6 @@ namespace {
 constexpr std::chrono::milliseconds kHousekeepingPeriod{50};
 // Entries the worker moves out of the queue per lock.
 constexpr std::size_t kPopBatch = 256;
-// Distinct refused device ids remembered (for the distinct count); beyond it only samples count.
-constexpr std::size_t kMaxRefusedTracked = 4096;
 
 std::int64_t SteadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch())
@@ -147,42 +144,26 @@ class MatchLogger : public fdds::DataWriterListener {
   const char* topic_;
 };
 
-// Everything the worker keeps about one device.
+// What the worker keeps about one device besides its DeviceTracker.
 struct DeviceSlot {
   DeviceSlot(const DeviceKey& device, const core::EstimatorConfig& estimator_config,
              const OutputPolicyConfig& policy_config)
-      : key(device), estimator(estimator_config), policy(policy_config) {
-    pose_msg.device_id(key.c_str());
-    bias_msg.device_id(key.c_str());
-    stillness_msg.device_id(key.c_str());
+      : estimator(estimator_config), policy(policy_config) {
+    pose_msg.device_id(device.c_str());
+    bias_msg.device_id(device.c_str());
+    stillness_msg.device_id(device.c_str());
   }
 
+  // Over every estimator the device had (resets included).
   core::SampleCounters counters() const {
     core::SampleCounters total = base_counters;
     Accumulate(estimator.counters(), &total);
     return total;
   }
 
-  DeviceKey key;
   core::DeviceEstimator estimator;
   OutputPolicy policy;
   core::SampleCounters base_counters;  // of estimator runs before the last reset
-
-  bool have_writer = false;
-  WriterId writer{};
-  bool have_seq = false;
-  std::uint64_t last_seq = 0;
-  bool have_accepted = false;
-  std::int64_t last_accepted_t_ns = 0;
-  std::int64_t last_t_ns = 0;
-  std::int64_t last_received_ns = 0;
-  bool stale = false;
-
-  std::uint64_t seq_gaps = 0;
-  std::uint64_t seq_missing = 0;
-  std::uint64_t seq_out_of_order = 0;
-  std::uint64_t writer_changes = 0;
-  std::uint64_t resets = 0;
   std::uint64_t poses_published = 0;
 
   // Preallocated output messages: device_id set once.
@@ -190,6 +171,14 @@ struct DeviceSlot {
   msg::Bias bias_msg;
   msg::Stillness stillness_msg;
 };
+
+DeviceRegistryConfig RegistryConfigOf(const config::ServiceConfig& service) {
+  DeviceRegistryConfig registry;
+  registry.max_devices = static_cast<std::size_t>(service.max_devices);
+  registry.stale_after_ns = core::SToNs(service.stale_after_s);
+  registry.release_after_ns = core::SToNs(service.release_after_s);
+  return registry;
+}
 
 // Totals of released devices, so that service-wide totals cover every device ever seen.
 struct ReleasedTotals {
@@ -211,14 +200,13 @@ class Service::Impl {
             MakeOutputPolicyConfig(config.service.pose_rate_hz, config.service.status_period_s)),
         queue_(options.queue_capacity),
         imu_listener_(&queue_),
-        batch_listener_(&queue_) {
+        batch_listener_(&queue_),
+        registry_(RegistryConfigOf(config.service)),
+        slots_(registry_.max_devices()) {
     pop_buffer_.resize(kPopBatch);
-    devices_.reserve(static_cast<std::size_t>(config_.service.max_devices) * 2);
-    refused_.reserve(kMaxRefusedTracked * 2);
     status_.service_id = options_.service_id;
     // On this thread: the worker's status assembly allocates nothing for its own list.
-    status_.devices.reserve(
-        std::min(static_cast<std::size_t>(config_.service.max_devices), dds::kMaxStatusDevices));
+    status_.devices.reserve(std::min(registry_.max_devices(), dds::kMaxStatusDevices));
 
     participant_ = std::make_unique<dds::Participant>(
         config_.service.domain_id, config_.service.dds_profile, "imupos-service");
@@ -318,97 +306,64 @@ class Service::Impl {
     PublishStatus(SteadyNs());
   }
 
-  DeviceSlot* FindOrCreate(const QueuedSample& entry) {
-    auto it = devices_.find(entry.device);
-    if (it != devices_.end()) return it->second.get();
-    if (devices_.size() >= static_cast<std::size_t>(config_.service.max_devices)) {
-      ++samples_refused_;
-      if (refused_.size() < kMaxRefusedTracked && refused_.insert(entry.device).second) {
-        Log(LogLevel::kWarn, "device %s refused: %d devices already held (service.max_devices)",
-            entry.device.c_str(), config_.service.max_devices);
-      }
-      return nullptr;
-    }
-    auto slot = std::make_unique<DeviceSlot>(entry.device, config_.estimator, policy_config_);
-    DeviceSlot* raw = slot.get();
-    devices_.emplace(entry.device, std::move(slot));
-    ++devices_created_;
-    Log(LogLevel::kInfo, "device %s: first sample, estimator created (%zu devices)",
-        entry.device.c_str(), devices_.size());
-    return raw;
-  }
-
   // The per-sample path: no allocation once the device exists, no logging but for rare events.
   void Process(const QueuedSample& entry) {
-    if (entry.device.length == 0) {
-      ++samples_bad_device_id_;
-      return;
-    }
-    DeviceSlot* slot = FindOrCreate(entry);
-    if (slot == nullptr) return;
-    slot->last_received_ns = entry.received_ns;
-    slot->last_t_ns = entry.sample.t_ns;
-    if (slot->stale) {
-      slot->stale = false;
-      Log(LogLevel::kInfo, "device %s: samples again", slot->key.c_str());
-    }
+    const Admitted admitted = Admit(entry.device);
+    if (admitted.tracker == nullptr) return;
+    DeviceSlot& slot = *slots_[admitted.slot];
+    Track(*admitted.tracker, slot, entry);
+    const core::StepResult result = slot.estimator.Step(entry.sample);
+    if (result.accepted()) admitted.tracker->OnAccepted(entry.sample.t_ns);
+    Publish(slot, entry, result);
+  }
 
-    if (slot->have_writer && entry.writer != slot->writer) {
-      // A new DataWriter took the device over: its publisher restarted (or a second one runs).
-      // Its sequence numbers start afresh.
-      ++slot->writer_changes;
-      slot->have_seq = false;
-      if (slot->have_accepted && entry.sample.t_ns <= slot->last_accepted_t_ns) {
-        // Its clock restarted too: the old state would reject every sample as time going back.
-        Accumulate(slot->estimator.counters(), &slot->base_counters);
-        slot->estimator.Reset();
-        slot->policy.Reset();
-        slot->have_accepted = false;
-        ++slot->resets;
-        Log(LogLevel::kWarn, "device %s: new writer with its clock restarted: estimator reset",
-            slot->key.c_str());
-      } else {
-        Log(LogLevel::kWarn, "device %s: new writer (publisher restarted?): sequence restarts",
-            slot->key.c_str());
-      }
+  Admitted Admit(const DeviceKey& key) {
+    const Admitted admitted = registry_.Admit(key);
+    if (admitted.admission == Admission::kCreated) {
+      slots_[admitted.slot] = std::make_unique<DeviceSlot>(key, config_.estimator, policy_config_);
+      Log(LogLevel::kInfo, "device %s: first sample, estimator created (%zu devices)", key.c_str(),
+          registry_.size());
+    } else if (admitted.admission == Admission::kRefusedFirst) {
+      Log(LogLevel::kWarn, "device %s refused: %d devices already held (service.max_devices)",
+          key.c_str(), config_.service.max_devices);
     }
-    slot->writer = entry.writer;
-    slot->have_writer = true;
+    return admitted;
+  }
 
-    if (slot->have_seq) {
-      if (entry.seq > slot->last_seq + 1) {
-        ++slot->seq_gaps;
-        slot->seq_missing += entry.seq - slot->last_seq - 1;
-        Log(LogLevel::kDebug, "device %s: %llu samples missing before seq %llu", slot->key.c_str(),
-            static_cast<unsigned long long>(entry.seq - slot->last_seq - 1),
-            static_cast<unsigned long long>(entry.seq));
-      } else if (entry.seq <= slot->last_seq) {
-        ++slot->seq_out_of_order;
-      }
+  void Track(DeviceTracker& tracker, DeviceSlot& slot, const QueuedSample& entry) {
+    const ArrivalVerdict verdict =
+        tracker.OnReading(entry.writer, entry.seq, entry.sample.t_ns, entry.received_ns);
+    const char* id = entry.device.c_str();
+    if (verdict.back_from_stale) Log(LogLevel::kInfo, "device %s: samples again", id);
+    if (verdict.reset) {
+      Accumulate(slot.estimator.counters(), &slot.base_counters);
+      slot.estimator.Reset();
+      slot.policy.Reset();
+      Log(LogLevel::kWarn, "device %s: new writer with its clock restarted: estimator reset", id);
+    } else if (verdict.writer_changed) {
+      Log(LogLevel::kWarn, "device %s: new writer (publisher restarted?): sequence restarts", id);
     }
-    if (!slot->have_seq || entry.seq > slot->last_seq) {
-      slot->last_seq = entry.seq;
-      slot->have_seq = true;
+    if (verdict.missing > 0) {
+      Log(LogLevel::kDebug, "device %s: %llu samples missing before seq %llu", id,
+          static_cast<unsigned long long>(verdict.missing),
+          static_cast<unsigned long long>(entry.seq));
     }
+  }
 
-    const core::StepResult result = slot->estimator.Step(entry.sample);
-    if (result.accepted()) {
-      slot->have_accepted = true;
-      slot->last_accepted_t_ns = entry.sample.t_ns;
-    }
-    const OutputDecision out = slot->policy.Decide(result, entry.sample.t_ns);
+  void Publish(DeviceSlot& slot, const QueuedSample& entry, const core::StepResult& result) {
+    const OutputDecision out = slot.policy.Decide(result, entry.sample.t_ns);
     if (out.pose) {
-      dds::ToMsg(slot->estimator.pose(), entry.seq, &slot->pose_msg);
-      Write(pose_writer_, &slot->pose_msg);
-      ++slot->poses_published;
+      dds::ToMsg(slot.estimator.pose(), entry.seq, &slot.pose_msg);
+      Write(pose_writer_, &slot.pose_msg);
+      ++slot.poses_published;
     }
     if (out.bias) {
-      dds::ToMsg(slot->estimator.bias(), entry.seq, entry.sample.t_ns, &slot->bias_msg);
-      Write(bias_writer_, &slot->bias_msg);
+      dds::ToMsg(slot.estimator.bias(), entry.seq, entry.sample.t_ns, &slot.bias_msg);
+      Write(bias_writer_, &slot.bias_msg);
     }
     if (out.stillness) {
-      dds::ToMsg(slot->estimator.stillness(), entry.seq, entry.sample.t_ns, &slot->stillness_msg);
-      Write(stillness_writer_, &slot->stillness_msg);
+      dds::ToMsg(slot.estimator.stillness(), entry.seq, entry.sample.t_ns, &slot.stillness_msg);
+      Write(stillness_writer_, &slot.stillness_msg);
     }
   }
 
@@ -424,40 +379,31 @@ class Service::Impl {
   }
 
   void Housekeeping(std::int64_t now_ns) {
-    const std::int64_t stale_ns = core::SToNs(config_.service.stale_after_s);
-    const std::int64_t release_ns = core::SToNs(config_.service.release_after_s);
-    for (auto it = devices_.begin(); it != devices_.end();) {
-      DeviceSlot& slot = *it->second;
-      const std::int64_t silent_ns = now_ns - slot.last_received_ns;
-      if (silent_ns > release_ns) {
-        Release(slot);
-        it = devices_.erase(it);
-        continue;
+    for (const SilenceEvent& event : registry_.Sweep(now_ns)) {
+      if (event.kind == SilenceEvent::Kind::kReleased) {
+        Release(event);
+      } else {
+        Log(LogLevel::kWarn, "device %s: stale (no sample for %.1f s)", event.key.c_str(),
+            core::NsToS(event.silent_ns));
       }
-      if (!slot.stale && silent_ns > stale_ns) {
-        slot.stale = true;
-        Log(LogLevel::kWarn, "device %s: stale (no sample for %.1f s)", slot.key.c_str(),
-            core::NsToS(silent_ns));
-      }
-      ++it;
     }
   }
 
   // The device is forgotten: its instances are disposed so that late joiners do not get the
   // state of a device that is gone, and its counts go into the service-wide totals.
-  void Release(DeviceSlot& slot) {
-    const core::SampleCounters counters = slot.counters();
+  void Release(const SilenceEvent& event) {
+    const std::unique_ptr<DeviceSlot> slot = std::move(slots_[event.slot]);
+    const core::SampleCounters counters = slot->counters();
     released_.received += counters.received;
     released_.accepted += counters.accepted;
     released_.rejected += counters.rejected_total();
-    released_.seq_missing += slot.seq_missing;
-    released_.poses_published += slot.poses_published;
-    ++devices_released_;
-    pose_writer_->dispose(&slot.pose_msg, fdds::HANDLE_NIL);
-    bias_writer_->dispose(&slot.bias_msg, fdds::HANDLE_NIL);
-    stillness_writer_->dispose(&slot.stillness_msg, fdds::HANDLE_NIL);
+    released_.seq_missing += event.counters.seq_missing;
+    released_.poses_published += slot->poses_published;
+    pose_writer_->dispose(&slot->pose_msg, fdds::HANDLE_NIL);
+    bias_writer_->dispose(&slot->bias_msg, fdds::HANDLE_NIL);
+    stillness_writer_->dispose(&slot->stillness_msg, fdds::HANDLE_NIL);
     Log(LogLevel::kInfo, "device %s: released after %.1f s of silence (estimator freed)",
-        slot.key.c_str(), config_.service.release_after_s);
+        event.key.c_str(), config_.service.release_after_s);
   }
 
   void PublishStatus(std::int64_t now_ns) {
@@ -474,12 +420,12 @@ class Service::Impl {
     s.stamp_ns = WallNs();
     s.uptime_s = core::NsToS(now_ns - start_ns_);
     s.max_devices = static_cast<std::uint32_t>(config_.service.max_devices);
-    s.devices_active = static_cast<std::uint32_t>(devices_.size());
-    s.devices_created = devices_created_;
-    s.devices_released = devices_released_;
-    s.devices_refused = refused_.size();
-    s.samples_refused = samples_refused_;
-    s.samples_bad_device_id = samples_bad_device_id_;
+    s.devices_active = static_cast<std::uint32_t>(registry_.size());
+    s.devices_created = registry_.devices_created();
+    s.devices_released = registry_.devices_released();
+    s.devices_refused = registry_.devices_refused();
+    s.samples_refused = registry_.samples_refused();
+    s.samples_bad_device_id = registry_.samples_bad_device_id();
     s.samples_queue_overflow = queue_.overflow_count();
     s.queue_capacity = static_cast<std::uint32_t>(queue_.capacity());
     s.queue_high_water = static_cast<std::uint32_t>(queue_.high_water());
@@ -510,8 +456,8 @@ class Service::Impl {
     std::uint32_t stale = 0;
     auto& list = status_.devices;
     list.clear();
-    for (const auto& [key, slot_ptr] : devices_) {
-      dds::DeviceStatus d = DeviceStatusOf(*slot_ptr, now_ns);
+    registry_.ForEach([&](const DeviceKey& key, std::size_t slot, const DeviceTracker& tracker) {
+      dds::DeviceStatus d = DeviceStatusOf(key, *slots_[slot], tracker, now_ns);
       totals.received += d.samples.received;
       totals.accepted += d.samples.accepted;
       totals.rejected += d.samples.rejected_total();
@@ -519,7 +465,7 @@ class Service::Impl {
       totals.poses_published += d.poses_published;
       if (d.stale) ++stale;
       if (list.size() < dds::kMaxStatusDevices) list.push_back(std::move(d));
-    }
+    });
     std::sort(list.begin(), list.end(), [](const dds::DeviceStatus& a, const dds::DeviceStatus& b) {
       return a.device_id < b.device_id;
     });
@@ -531,18 +477,15 @@ class Service::Impl {
     status_.poses_published_total = totals.poses_published;
   }
 
-  static dds::DeviceStatus DeviceStatusOf(const DeviceSlot& slot, std::int64_t now_ns) {
+  static dds::DeviceStatus DeviceStatusOf(const DeviceKey& key, const DeviceSlot& slot,
+                                          const DeviceTracker& tracker, std::int64_t now_ns) {
     dds::DeviceStatus d;
-    d.device_id = slot.key.view();
-    d.stale = slot.stale;
-    d.last_sample_age_s = core::NsToS(now_ns - slot.last_received_ns);
-    d.last_t_ns = slot.last_t_ns;
+    d.device_id = key.view();
+    d.stale = tracker.stale();
+    d.last_sample_age_s = core::NsToS(now_ns - tracker.last_received_ns());
+    d.last_t_ns = tracker.last_t_ns();
     d.samples = slot.counters();
-    d.stream.seq_gaps = slot.seq_gaps;
-    d.stream.seq_missing = slot.seq_missing;
-    d.stream.seq_out_of_order = slot.seq_out_of_order;
-    d.stream.writer_changes = slot.writer_changes;
-    d.stream.resets = slot.resets;
+    d.stream = tracker.counters();
     d.poses_published = slot.poses_published;
     return d;
   }
@@ -568,13 +511,9 @@ class Service::Impl {
   std::thread worker_;
   std::atomic<bool> stop_{false};
   std::vector<QueuedSample> pop_buffer_;
-  std::unordered_map<DeviceKey, std::unique_ptr<DeviceSlot>, DeviceKeyHash> devices_;
-  std::unordered_set<DeviceKey, DeviceKeyHash> refused_;
+  DeviceRegistry registry_;
+  std::vector<std::unique_ptr<DeviceSlot>> slots_;  // by DeviceRegistry slot; null when free
   ReleasedTotals released_;
-  std::uint64_t devices_created_ = 0;
-  std::uint64_t devices_released_ = 0;
-  std::uint64_t samples_refused_ = 0;
-  std::uint64_t samples_bad_device_id_ = 0;
   std::uint64_t publish_errors_ = 0;
   std::int64_t start_ns_ = 0;
   dds::ServiceStatus status_;

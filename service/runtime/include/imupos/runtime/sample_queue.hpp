@@ -3,49 +3,18 @@
 // is dropped and counted (the worker also sees the hole as a sequence gap of that device).
 #pragma once
 
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
-#include <functional>
 #include <mutex>
-#include <string_view>
 #include <vector>
 
 #include "imupos/core/types.hpp"
+#include "imupos/runtime/device_key.hpp"
 
 namespace imupos::runtime {
-
-// A device id held by value (the IDL bounds it to 15 characters), usable as a hash key without
-// allocating.
-struct DeviceKey {
-  std::array<char, 16> text{};  // NUL-terminated
-  std::uint8_t length = 0;
-
-  static DeviceKey From(std::string_view id) noexcept {
-    DeviceKey key;
-    key.length = static_cast<std::uint8_t>(id.size() < 15 ? id.size() : 15);
-    std::memcpy(key.text.data(), id.data(), key.length);
-    return key;
-  }
-  std::string_view view() const noexcept { return {text.data(), length}; }
-  const char* c_str() const noexcept { return text.data(); }
-  bool operator==(const DeviceKey& other) const noexcept {
-    return length == other.length && std::memcmp(text.data(), other.text.data(), length) == 0;
-  }
-};
-
-struct DeviceKeyHash {
-  std::size_t operator()(const DeviceKey& key) const noexcept {
-    return std::hash<std::string_view>{}(key.view());
-  }
-};
-
-// The writer a sample came from (its GUID as the DDS publication handle).
-using WriterId = std::array<std::uint8_t, 16>;
 
 struct QueuedSample {
   DeviceKey device;

@@ -1,0 +1,63 @@
+#include "imupos/runtime/device_tracker.hpp"
+
+namespace imupos::runtime {
+
+ArrivalVerdict DeviceTracker::OnReading(const WriterId& writer, std::uint64_t seq,
+                                        std::int64_t t_ns, std::int64_t received_ns) noexcept {
+  ArrivalVerdict verdict;
+  last_received_ns_ = received_ns;
+  last_t_ns_ = t_ns;
+  if (stale_) {
+    stale_ = false;
+    verdict.back_from_stale = true;
+  }
+  if (have_writer_ && writer != writer_) TakeOver(t_ns, &verdict);
+  writer_ = writer;
+  have_writer_ = true;
+  Sequence(seq, &verdict);
+  return verdict;
+}
+
+// A new DataWriter took the device over: its publisher restarted (or a second one runs). Its
+// sequence numbers start afresh.
+void DeviceTracker::TakeOver(std::int64_t t_ns, ArrivalVerdict* verdict) noexcept {
+  ++counters_.writer_changes;
+  verdict->writer_changed = true;
+  have_seq_ = false;
+  if (have_accepted_ && t_ns <= last_accepted_t_ns_) {
+    // Its clock restarted too: the old state would reject every reading as time going back.
+    have_accepted_ = false;
+    ++counters_.resets;
+    verdict->reset = true;
+  }
+}
+
+void DeviceTracker::Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcept {
+  if (have_seq_) {
+    if (seq > last_seq_ + 1) {
+      ++counters_.seq_gaps;
+      verdict->missing = seq - last_seq_ - 1;
+      counters_.seq_missing += verdict->missing;
+    } else if (seq <= last_seq_) {
+      ++counters_.seq_out_of_order;
+      verdict->out_of_order = true;
+    }
+  }
+  if (!have_seq_ || seq > last_seq_) {
+    last_seq_ = seq;
+    have_seq_ = true;
+  }
+}
+
+void DeviceTracker::OnAccepted(std::int64_t t_ns) noexcept {
+  have_accepted_ = true;
+  last_accepted_t_ns_ = t_ns;
+}
+
+bool DeviceTracker::MarkStaleIfSilent(std::int64_t now_ns, std::int64_t stale_after_ns) noexcept {
+  if (stale_ || silent_ns(now_ns) <= stale_after_ns) return false;
+  stale_ = true;
+  return true;
+}
+
+}  // namespace imupos::runtime

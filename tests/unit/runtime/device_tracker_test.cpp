@@ -1,0 +1,124 @@
+// One device's stream as the service sees it arrive: the owning writer, sequence gaps and missing
+// readings, repeats, a new writer taking over (with its clock going on, or gone back: a reset),
+// and silence. Times are given, as the service gives them (device clock and service clock).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "imupos/runtime/device_tracker.hpp"
+
+namespace imupos::runtime {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+WriterId Writer(std::uint8_t n) {
+  WriterId id{};
+  id[0] = n;
+  id[15] = static_cast<std::uint8_t>(0xff - n);
+  return id;
+}
+
+// Feeds readings seq first..last of one writer, 5 ms apart on both clocks, each accepted.
+void Feed(DeviceTracker* tracker, const WriterId& writer, std::uint64_t first, std::uint64_t last,
+          std::int64_t t0_ns) {
+  for (std::uint64_t seq = first; seq <= last; ++seq) {
+    const std::int64_t t = t0_ns + static_cast<std::int64_t>(seq - first) * 5 * kMs;
+    tracker->OnReading(writer, seq, t, t);
+    tracker->OnAccepted(t);
+  }
+}
+
+TEST(DeviceTracker, ConsecutiveReadingsOfOneWriterCountNothing) {
+  DeviceTracker tracker;
+  const ArrivalVerdict first = tracker.OnReading(Writer(1), 1000, 7 * kMs, 3 * kMs);
+  EXPECT_FALSE(first.writer_changed) << "the first writer takes the device, it does not change";
+  EXPECT_EQ(first.missing, 0u) << "a stream may start at any seq";
+  Feed(&tracker, Writer(1), 1001, 1100, 8 * kMs);
+  const StreamCounters& c = tracker.counters();
+  EXPECT_EQ(c.seq_gaps + c.seq_missing + c.seq_out_of_order + c.writer_changes + c.resets, 0u);
+  EXPECT_EQ(tracker.last_t_ns(), 8 * kMs + 99 * 5 * kMs);
+}
+
+TEST(DeviceTracker, GapsCountEventsAndTheReadingsTheySkipped) {
+  DeviceTracker tracker;
+  Feed(&tracker, Writer(1), 0, 9, 0);
+  const ArrivalVerdict jump = tracker.OnReading(Writer(1), 13, 100 * kMs, 100 * kMs);
+  EXPECT_EQ(jump.missing, 3u);
+  EXPECT_FALSE(jump.out_of_order);
+  EXPECT_EQ(tracker.OnReading(Writer(1), 14, 105 * kMs, 105 * kMs).missing, 0u);
+  EXPECT_EQ(tracker.OnReading(Writer(1), 20, 110 * kMs, 110 * kMs).missing, 5u);
+  EXPECT_EQ(tracker.counters().seq_gaps, 2u);
+  EXPECT_EQ(tracker.counters().seq_missing, 8u);
+}
+
+TEST(DeviceTracker, RepeatsAndLateReadingsAreOutOfOrderAndMoveNothing) {
+  DeviceTracker tracker;
+  Feed(&tracker, Writer(1), 0, 10, 0);
+  EXPECT_TRUE(tracker.OnReading(Writer(1), 10, 60 * kMs, 60 * kMs).out_of_order);  // repeated
+  EXPECT_TRUE(tracker.OnReading(Writer(1), 4, 61 * kMs, 61 * kMs).out_of_order);   // late
+  // The last seq stays 10: the next one in order is no gap, a late one fills no hole.
+  const ArrivalVerdict next = tracker.OnReading(Writer(1), 11, 62 * kMs, 62 * kMs);
+  EXPECT_FALSE(next.out_of_order);
+  EXPECT_EQ(next.missing, 0u);
+  EXPECT_EQ(tracker.counters().seq_out_of_order, 2u);
+  EXPECT_EQ(tracker.counters().seq_gaps, 0u);
+}
+
+TEST(DeviceTracker, NewWriterWithItsClockGoingOnRestartsTheSequenceOnly) {
+  DeviceTracker tracker;
+  Feed(&tracker, Writer(1), 500, 600, 1000 * kMs);
+  const std::int64_t last_t = tracker.last_t_ns();
+  // The publisher restarted: new writer, sequence from 0, its clock later than before.
+  const ArrivalVerdict v = tracker.OnReading(Writer(2), 0, last_t + 8500 * kMs, last_t);
+  EXPECT_TRUE(v.writer_changed);
+  EXPECT_FALSE(v.reset);
+  EXPECT_EQ(v.missing, 0u) << "a restarted sequence is not a gap";
+  EXPECT_FALSE(v.out_of_order) << "nor out of order";
+  EXPECT_EQ(tracker.OnReading(Writer(2), 1, last_t + 8505 * kMs, last_t).missing, 0u);
+  EXPECT_EQ(tracker.counters().writer_changes, 1u);
+  EXPECT_EQ(tracker.counters().resets, 0u);
+}
+
+TEST(DeviceTracker, NewWriterWhoseClockWentBackResets) {
+  DeviceTracker tracker;
+  Feed(&tracker, Writer(1), 0, 100, 1000 * kMs);
+  // Not after the last accepted reading (equal counts as going back: dt would be 0).
+  const ArrivalVerdict v = tracker.OnReading(Writer(2), 0, tracker.last_t_ns(), 2000 * kMs);
+  EXPECT_TRUE(v.writer_changed);
+  EXPECT_TRUE(v.reset);
+  EXPECT_EQ(tracker.counters().resets, 1u);
+  // After a reset nothing is accepted yet: a third writer cannot reset again before the new
+  // stream has a reading accepted.
+  EXPECT_FALSE(tracker.OnReading(Writer(3), 0, 0, 2001 * kMs).reset);
+  tracker.OnAccepted(0);
+  EXPECT_TRUE(tracker.OnReading(Writer(4), 0, 0, 2002 * kMs).reset);
+  EXPECT_EQ(tracker.counters().writer_changes, 3u);
+  EXPECT_EQ(tracker.counters().resets, 2u);
+}
+
+TEST(DeviceTracker, TimeGoingBackWithinOneWriterIsTheEstimatorsToJudge) {
+  DeviceTracker tracker;
+  Feed(&tracker, Writer(1), 0, 10, 1000 * kMs);
+  const ArrivalVerdict v = tracker.OnReading(Writer(1), 11, 0, 1100 * kMs);
+  EXPECT_FALSE(v.reset);
+  EXPECT_FALSE(v.writer_changed);
+}
+
+TEST(DeviceTracker, StaleOnceWhenSilentThenBackWithTheNextReading) {
+  DeviceTracker tracker;
+  tracker.OnReading(Writer(1), 0, 0, 100 * kMs);
+  EXPECT_EQ(tracker.silent_ns(350 * kMs), 250 * kMs);
+  EXPECT_FALSE(tracker.MarkStaleIfSilent(300 * kMs, 200 * kMs)) << "silent exactly the limit";
+  EXPECT_TRUE(tracker.MarkStaleIfSilent(301 * kMs, 200 * kMs));
+  EXPECT_TRUE(tracker.stale());
+  EXPECT_FALSE(tracker.MarkStaleIfSilent(900 * kMs, 200 * kMs)) << "reported once per silence";
+  const ArrivalVerdict v = tracker.OnReading(Writer(1), 1, 5 * kMs, 950 * kMs);
+  EXPECT_TRUE(v.back_from_stale);
+  EXPECT_FALSE(tracker.stale());
+  EXPECT_EQ(tracker.last_received_ns(), 950 * kMs);
+  EXPECT_FALSE(tracker.OnReading(Writer(1), 2, 10 * kMs, 955 * kMs).back_from_stale);
+}
+
+}  // namespace
+}  // namespace imupos::runtime
