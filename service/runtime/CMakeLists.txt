@@ -7,10 +7,12 @@ find_package(Threads REQUIRED)
 add_library(imupos_runtime
   src/device_registry.cpp
   src/device_tracker.cpp
+  src/listeners.cpp
   src/log.cpp
   src/output_policy.cpp
   src/sample_queue.cpp
-  src/service.cpp)
+  src/service.cpp
+  src/worker.cpp)
 add_library(imupos::runtime ALIAS imupos_runtime)
 target_include_directories(imupos_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_runtime

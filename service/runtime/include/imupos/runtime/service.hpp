@@ -1,6 +1,6 @@
-// The imupos service runtime: subscribes to imupos/imu and imupos/imu_batch, runs one
-// core::DeviceEstimator per device_id on a worker thread of its own, and publishes
-// imupos/pose, imupos/bias, imupos/stillness and imupos/status.
+// The imupos service runtime (imupos::runtime, over the client library imupos::dds): subscribes
+// to imupos/imu and imupos/imu_batch, runs one core::DeviceEstimator per device_id on a worker
+// thread of its own, and publishes imupos/pose, imupos/bias, imupos/stillness and imupos/status.
 //
 // Threads: Fast DDS's receive threads run the reader listeners, which only take samples and hand
 // them to a bounded, preallocated SampleQueue (full: dropped and counted). The worker thread
@@ -33,8 +33,8 @@ struct ServiceOptions {
 
 class Service {
  public:
-  // Loads nothing: LoadQosProfiles must have been called. Creates every DDS entity; throws
-  // DdsError (DDS set-up failed) or ConfigConflict.
+  // Loads nothing: dds::LoadQosProfiles must have been called. Creates every DDS entity; throws
+  // dds::DdsError (DDS set-up failed) or ConfigConflict.
   Service(const config::Config& config, const ServiceOptions& options);
   ~Service();  // Stop(), then every entity deleted
   Service(const Service&) = delete;

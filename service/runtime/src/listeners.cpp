@@ -1,0 +1,70 @@
+#include "listeners.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+
+#include "clock.hpp"
+#include "imupos/dds/convert.hpp"
+#include "imupos/runtime/log.hpp"
+
+namespace imupos::runtime {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+WriterId ToWriterId(const fdds::InstanceHandle_t& handle) {
+  WriterId id{};
+  const eprosima::fastrtps::rtps::octet* bytes = handle.value;
+  std::memcpy(id.data(), bytes, id.size());
+  return id;
+}
+
+}  // namespace
+
+void ImuListener::on_data_available(fdds::DataReader* reader) {
+  // Fast DDS may call this from more than one receive thread (SHM and UDP): msg_ is guarded.
+  std::lock_guard<std::mutex> lock(mutex_);
+  while (reader->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
+    if (!info_.valid_data) continue;  // instance state changes (writer gone) carry no reading
+    entry_.device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
+    entry_.writer = ToWriterId(info_.publication_handle);
+    entry_.seq = msg_.reading().seq();
+    entry_.sample = dds::ToCore(msg_.reading());
+    entry_.received_ns = SteadyNs();
+    queue_->Push(entry_);
+  }
+}
+
+void ImuBatchListener::on_data_available(fdds::DataReader* reader) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  while (reader->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
+    if (!info_.valid_data) continue;
+    const DeviceKey device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
+    const WriterId writer = ToWriterId(info_.publication_handle);
+    const std::int64_t now_ns = SteadyNs();
+    const auto& readings = msg_.readings();
+    for (std::size_t begin = 0; begin < readings.size(); begin += entries_.size()) {
+      const std::size_t n = std::min(entries_.size(), readings.size() - begin);
+      for (std::size_t i = 0; i < n; ++i) {
+        QueuedSample& entry = entries_[i];
+        entry.device = device;
+        entry.writer = writer;
+        entry.seq = readings[begin + i].seq();
+        entry.sample = dds::ToCore(readings[begin + i]);
+        entry.received_ns = now_ns;
+      }
+      queue_->PushMany(entries_.data(), n);
+    }
+  }
+}
+
+void MatchLogger::on_publication_matched(fdds::DataWriter* /*writer*/,
+                                         const fdds::PublicationMatchedStatus& info) {
+  Log(LogLevel::kInfo, "%s: %s a subscriber (%d matched)", topic_,
+      info.current_count_change > 0 ? "matched" : "lost", info.current_count);
+}
+
+}  // namespace imupos::runtime

@@ -1,0 +1,60 @@
+// The service's DDS listeners, run on Fast DDS's receive threads: the two input listeners only
+// take readings, convert them (dds/convert.hpp) and hand them to the SampleQueue; the match
+// logger logs the pose writer's subscribers. Private to the runtime.
+#pragma once
+
+#include <array>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <mutex>
+
+#include "imupos/idl/imupos.h"
+#include "imupos/runtime/sample_queue.hpp"
+
+namespace imupos::runtime {
+
+// Takes single readings off imupos/imu on Fast DDS's threads and queues them. Nothing else.
+class ImuListener : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit ImuListener(SampleQueue* queue) : queue_(queue) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+
+ private:
+  SampleQueue* queue_;
+  std::mutex mutex_;
+  msg::Imu msg_;
+  eprosima::fastdds::dds::SampleInfo info_;
+  QueuedSample entry_;
+};
+
+// Takes batches off imupos/imu_batch and queues their readings, oldest first.
+class ImuBatchListener : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit ImuBatchListener(SampleQueue* queue) : queue_(queue) { msg_.readings().reserve(64); }
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+
+ private:
+  SampleQueue* queue_;
+  std::mutex mutex_;
+  msg::ImuBatch msg_;
+  eprosima::fastdds::dds::SampleInfo info_;
+  std::array<QueuedSample, 64> entries_;
+};
+
+// Logs each subscriber a writer gains or loses (on Fast DDS's thread; rare, so logging is fine):
+// an operator sees who reads the poses, and a script can wait until the service's writer has
+// matched its subscriber (a reader matches the writer on its own side first: poses written
+// before the writer's side matched never reach it, the topic being VOLATILE).
+class MatchLogger : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  explicit MatchLogger(const char* topic) : topic_(topic) {}
+  void on_publication_matched(
+      eprosima::fastdds::dds::DataWriter* writer,
+      const eprosima::fastdds::dds::PublicationMatchedStatus& info) override;
+
+ private:
+  const char* topic_;
+};
+
+}  // namespace imupos::runtime

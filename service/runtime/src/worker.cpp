@@ -1,0 +1,310 @@
+#include "worker.hpp"
+
+#include <pthread.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fastdds/dds/core/status/BaseStatus.hpp>
+#include <fastdds/dds/core/status/SampleRejectedStatus.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "clock.hpp"
+#include "imupos/core/estimator.hpp"
+#include "imupos/dds/convert.hpp"
+#include "imupos/runtime/log.hpp"
+
+namespace imupos::runtime {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+// How often the worker looks for stale and releasable devices when no sample wakes it.
+constexpr std::chrono::milliseconds kHousekeepingPeriod{50};
+// Entries the worker moves out of the queue per lock.
+constexpr std::size_t kPopBatch = 256;
+
+void Accumulate(const core::SampleCounters& from, core::SampleCounters* into) {
+  into->received += from.received;
+  into->accepted += from.accepted;
+  for (std::size_t i = 0; i < core::kSampleVerdictCount; ++i) into->rejected[i] += from.rejected[i];
+  into->gaps += from.gaps;
+  into->realignments += from.realignments;
+}
+
+DeviceRegistryConfig RegistryConfigOf(const config::ServiceConfig& service) {
+  DeviceRegistryConfig registry;
+  registry.max_devices = static_cast<std::size_t>(service.max_devices);
+  registry.stale_after_ns = core::SToNs(service.stale_after_s);
+  registry.release_after_ns = core::SToNs(service.release_after_s);
+  return registry;
+}
+
+}  // namespace
+
+// What the worker keeps about one device besides its DeviceTracker.
+struct Worker::Slot {
+  Slot(const DeviceKey& device, const core::EstimatorConfig& estimator_config,
+       const OutputPolicyConfig& policy_config)
+      : estimator(estimator_config), policy(policy_config) {
+    pose_msg.device_id(device.c_str());
+    bias_msg.device_id(device.c_str());
+    stillness_msg.device_id(device.c_str());
+  }
+
+  // Over every estimator the device had (resets included).
+  core::SampleCounters counters() const {
+    core::SampleCounters total = base_counters;
+    Accumulate(estimator.counters(), &total);
+    return total;
+  }
+
+  core::DeviceEstimator estimator;
+  OutputPolicy policy;
+  core::SampleCounters base_counters;  // of estimator runs before the last reset
+  std::uint64_t poses_published = 0;
+
+  // Preallocated output messages: device_id set once.
+  msg::Pose pose_msg;
+  msg::Bias bias_msg;
+  msg::Stillness stillness_msg;
+};
+
+Worker::Worker(const config::Config& config, const ServiceOptions& options, SampleQueue* queue,
+               const WorkerEntities& entities)
+    : config_(config),
+      policy_config_(
+          MakeOutputPolicyConfig(config.service.pose_rate_hz, config.service.status_period_s)),
+      status_period_ns_(core::SToNs(config.service.status_period_s)),
+      queue_(queue),
+      entities_(entities),
+      start_ns_(SteadyNs()),
+      pop_buffer_(kPopBatch),
+      registry_(RegistryConfigOf(config.service)),
+      slots_(registry_.max_devices()) {
+  status_.service_id = options.service_id;
+  status_.devices.reserve(std::min(registry_.max_devices(), dds::kMaxStatusDevices));
+}
+
+Worker::~Worker() = default;
+
+void Worker::Run(const std::atomic<bool>& stop) {
+  // Named, so that tools (top -H, the tests' allocation probe) can tell it from Fast DDS's.
+  pthread_setname_np(pthread_self(), "imupos-worker");
+  PublishStatus(SteadyNs());
+  auto next_housekeeping = SteadyClock::now();
+  std::int64_t next_status_ns = SteadyNs() + status_period_ns_;
+  while (!stop.load()) {
+    const std::size_t n = queue_->PopUntil(&pop_buffer_, next_housekeeping);
+    for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
+    const auto now = SteadyClock::now();
+    if (now >= next_housekeeping) {
+      const std::int64_t now_ns = SteadyNs();
+      Housekeeping(now_ns);
+      if (now_ns >= next_status_ns) {
+        PublishStatus(now_ns);
+        next_status_ns = now_ns + status_period_ns_;
+      }
+      next_housekeeping = now + kHousekeepingPeriod;
+    }
+  }
+  Drain();
+  PublishStatus(SteadyNs());
+}
+
+// What was queued when the stop came is still processed (once: publishers may go on).
+void Worker::Drain() {
+  for (std::size_t round = 0; round * kPopBatch < queue_->capacity(); ++round) {
+    const std::size_t n = queue_->PopUntil(&pop_buffer_, SteadyClock::now());
+    for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
+    if (n < kPopBatch) break;
+  }
+}
+
+// The per-sample path: no allocation once the device exists, no logging but for rare events.
+void Worker::Process(const QueuedSample& entry) {
+  const Admitted admitted = Admit(entry.device);
+  if (admitted.tracker == nullptr) return;
+  Slot& slot = *slots_[admitted.slot];
+  Track(*admitted.tracker, slot, entry);
+  const core::StepResult result = slot.estimator.Step(entry.sample);
+  if (result.accepted()) admitted.tracker->OnAccepted(entry.sample.t_ns);
+  Publish(slot, entry, result);
+}
+
+Admitted Worker::Admit(const DeviceKey& key) {
+  const Admitted admitted = registry_.Admit(key);
+  if (admitted.admission == Admission::kCreated) {
+    slots_[admitted.slot] = std::make_unique<Slot>(key, config_.estimator, policy_config_);
+    Log(LogLevel::kInfo, "device %s: first sample, estimator created (%zu devices)", key.c_str(),
+        registry_.size());
+  } else if (admitted.admission == Admission::kRefusedFirst) {
+    Log(LogLevel::kWarn, "device %s refused: %d devices already held (service.max_devices)",
+        key.c_str(), config_.service.max_devices);
+  }
+  return admitted;
+}
+
+void Worker::Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry) {
+  const ArrivalVerdict verdict =
+      tracker.OnReading(entry.writer, entry.seq, entry.sample.t_ns, entry.received_ns);
+  const char* id = entry.device.c_str();
+  if (verdict.back_from_stale) Log(LogLevel::kInfo, "device %s: samples again", id);
+  if (verdict.reset) {
+    Accumulate(slot.estimator.counters(), &slot.base_counters);
+    slot.estimator.Reset();
+    slot.policy.Reset();
+    Log(LogLevel::kWarn, "device %s: new writer with its clock restarted: estimator reset", id);
+  } else if (verdict.writer_changed) {
+    Log(LogLevel::kWarn, "device %s: new writer (publisher restarted?): sequence restarts", id);
+  }
+  if (verdict.missing > 0) {
+    Log(LogLevel::kDebug, "device %s: %llu samples missing before seq %llu", id,
+        static_cast<unsigned long long>(verdict.missing),
+        static_cast<unsigned long long>(entry.seq));
+  }
+}
+
+void Worker::Publish(Slot& slot, const QueuedSample& entry, const core::StepResult& result) {
+  const OutputDecision out = slot.policy.Decide(result, entry.sample.t_ns);
+  if (out.pose) {
+    dds::ToMsg(slot.estimator.pose(), entry.seq, &slot.pose_msg);
+    Write(entities_.pose, &slot.pose_msg);
+    ++slot.poses_published;
+  }
+  if (out.bias) {
+    dds::ToMsg(slot.estimator.bias(), entry.seq, entry.sample.t_ns, &slot.bias_msg);
+    Write(entities_.bias, &slot.bias_msg);
+  }
+  if (out.stillness) {
+    dds::ToMsg(slot.estimator.stillness(), entry.seq, entry.sample.t_ns, &slot.stillness_msg);
+    Write(entities_.stillness, &slot.stillness_msg);
+  }
+}
+
+void Worker::Write(fdds::DataWriter* writer, void* sample) {
+  const ReturnCode_t rc = writer->write(sample, fdds::HANDLE_NIL);
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    if (publish_errors_++ == 0) {
+      Log(LogLevel::kError,
+          "write on %s failed with DDS return code %u (counted in publish_errors; logged once)",
+          writer->get_topic()->get_name().c_str(), static_cast<unsigned>(rc()));
+    }
+  }
+}
+
+void Worker::Housekeeping(std::int64_t now_ns) {
+  for (const SilenceEvent& event : registry_.Sweep(now_ns)) {
+    if (event.kind == SilenceEvent::Kind::kReleased) {
+      Release(event);
+    } else {
+      Log(LogLevel::kWarn, "device %s: stale (no sample for %.1f s)", event.key.c_str(),
+          core::NsToS(event.silent_ns));
+    }
+  }
+}
+
+// The device is forgotten: its instances are disposed so that late joiners do not get the
+// state of a device that is gone, and its counts go into the service-wide totals.
+void Worker::Release(const SilenceEvent& event) {
+  const std::unique_ptr<Slot> slot = std::move(slots_[event.slot]);
+  const core::SampleCounters counters = slot->counters();
+  released_.received += counters.received;
+  released_.accepted += counters.accepted;
+  released_.rejected += counters.rejected_total();
+  released_.seq_missing += event.counters.seq_missing;
+  released_.poses_published += slot->poses_published;
+  entities_.pose->dispose(&slot->pose_msg, fdds::HANDLE_NIL);
+  entities_.bias->dispose(&slot->bias_msg, fdds::HANDLE_NIL);
+  entities_.stillness->dispose(&slot->stillness_msg, fdds::HANDLE_NIL);
+  Log(LogLevel::kInfo, "device %s: released after %.1f s of silence (estimator freed)",
+      event.key.c_str(), config_.service.release_after_s);
+}
+
+void Worker::PublishStatus(std::int64_t now_ns) {
+  FillServiceCounts(now_ns);
+  FillInputReaderCounts();
+  FillDevices(now_ns);
+  status_.publish_errors = publish_errors_;
+  dds::ToMsg(status_, &status_msg_);
+  Write(entities_.status, &status_msg_);
+}
+
+void Worker::FillServiceCounts(std::int64_t now_ns) {
+  dds::ServiceStatus& s = status_;
+  s.stamp_ns = WallNs();
+  s.uptime_s = core::NsToS(now_ns - start_ns_);
+  s.max_devices = static_cast<std::uint32_t>(config_.service.max_devices);
+  s.devices_active = static_cast<std::uint32_t>(registry_.size());
+  s.devices_created = registry_.devices_created();
+  s.devices_released = registry_.devices_released();
+  s.devices_refused = registry_.devices_refused();
+  s.samples_refused = registry_.samples_refused();
+  s.samples_bad_device_id = registry_.samples_bad_device_id();
+  s.samples_queue_overflow = queue_->overflow_count();
+  s.queue_capacity = static_cast<std::uint32_t>(queue_->capacity());
+  s.queue_high_water = static_cast<std::uint32_t>(queue_->high_water());
+}
+
+// Fast DDS's own losses and rejections on the way in (SampleLost, SampleRejected).
+void Worker::FillInputReaderCounts() {
+  std::uint64_t lost = 0;
+  std::uint64_t rejected = 0;
+  for (fdds::DataReader* reader : {entities_.imu, entities_.batch}) {
+    fdds::SampleLostStatus lost_status;
+    fdds::SampleRejectedStatus rejected_status;
+    if (reader->get_sample_lost_status(lost_status) == ReturnCode_t::RETCODE_OK) {
+      lost += static_cast<std::uint64_t>(lost_status.total_count);
+    }
+    if (reader->get_sample_rejected_status(rejected_status) == ReturnCode_t::RETCODE_OK) {
+      rejected += rejected_status.total_count;
+    }
+  }
+  status_.dds_samples_lost = lost;
+  status_.dds_samples_rejected = rejected;
+}
+
+// Every device held (at most the IDL bound, sorted by id) and the totals over every device ever
+// seen.
+void Worker::FillDevices(std::int64_t now_ns) {
+  ReleasedTotals totals = released_;
+  std::uint32_t stale = 0;
+  auto& list = status_.devices;
+  list.clear();
+  registry_.ForEach([&](const DeviceKey& key, std::size_t slot, const DeviceTracker& tracker) {
+    dds::DeviceStatus d = DeviceStatusOf(key, *slots_[slot], tracker, now_ns);
+    totals.received += d.samples.received;
+    totals.accepted += d.samples.accepted;
+    totals.rejected += d.samples.rejected_total();
+    totals.seq_missing += d.stream.seq_missing;
+    totals.poses_published += d.poses_published;
+    if (d.stale) ++stale;
+    if (list.size() < dds::kMaxStatusDevices) list.push_back(std::move(d));
+  });
+  std::sort(list.begin(), list.end(), [](const dds::DeviceStatus& a, const dds::DeviceStatus& b) {
+    return a.device_id < b.device_id;
+  });
+  status_.devices_stale = stale;
+  status_.received_total = totals.received;
+  status_.accepted_total = totals.accepted;
+  status_.rejected_total = totals.rejected;
+  status_.seq_missing_total = totals.seq_missing;
+  status_.poses_published_total = totals.poses_published;
+}
+
+dds::DeviceStatus Worker::DeviceStatusOf(const DeviceKey& key, const Slot& slot,
+                                         const DeviceTracker& tracker, std::int64_t now_ns) const {
+  dds::DeviceStatus d;
+  d.device_id = key.view();
+  d.stale = tracker.stale();
+  d.last_sample_age_s = core::NsToS(now_ns - tracker.last_received_ns());
+  d.last_t_ns = tracker.last_t_ns();
+  d.samples = slot.counters();
+  d.stream = tracker.counters();
+  d.poses_published = slot.poses_published;
+  return d;
+}
+
+}  // namespace imupos::runtime

@@ -1,0 +1,93 @@
+// The service's worker: the one thread that owns every device's estimator. It pops readings off
+// the SampleQueue in order, has the DeviceRegistry admit and track them, steps the estimator,
+// lets the OutputPolicy decide what to publish and writes it, releases silent devices, and
+// publishes the status. Private to the runtime (service.cpp starts and stops it).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <memory>
+#include <vector>
+
+#include "imupos/config/config.hpp"
+#include "imupos/dds/status.hpp"
+#include "imupos/idl/imupos.h"
+#include "imupos/runtime/device_registry.hpp"
+#include "imupos/runtime/output_policy.hpp"
+#include "imupos/runtime/sample_queue.hpp"
+#include "imupos/runtime/service.hpp"
+
+namespace imupos::runtime {
+
+// The DDS entities the worker uses, owned by the service's participant.
+struct WorkerEntities {
+  eprosima::fastdds::dds::DataWriter* pose = nullptr;
+  eprosima::fastdds::dds::DataWriter* bias = nullptr;
+  eprosima::fastdds::dds::DataWriter* stillness = nullptr;
+  eprosima::fastdds::dds::DataWriter* status = nullptr;
+  // The input readers: their SampleLost and SampleRejected counts go into the status.
+  eprosima::fastdds::dds::DataReader* imu = nullptr;
+  eprosima::fastdds::dds::DataReader* batch = nullptr;
+};
+
+class Worker {
+ public:
+  // Allocates for config.service.max_devices devices up front (on the constructing thread).
+  Worker(const config::Config& config, const ServiceOptions& options, SampleQueue* queue,
+         const WorkerEntities& entities);
+  ~Worker();
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  // The worker thread's body: processes readings until stop is set, then what is queued, and
+  // publishes a status at start, every service.status_period_s and at the end.
+  void Run(const std::atomic<bool>& stop);
+
+ private:
+  struct Slot;
+
+  void Drain();
+  void Process(const QueuedSample& entry);
+  Admitted Admit(const DeviceKey& key);
+  void Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry);
+  void Publish(Slot& slot, const QueuedSample& entry, const core::StepResult& result);
+  void Write(eprosima::fastdds::dds::DataWriter* writer, void* sample);
+  void Housekeeping(std::int64_t now_ns);
+  void Release(const SilenceEvent& event);
+
+  void PublishStatus(std::int64_t now_ns);
+  void FillServiceCounts(std::int64_t now_ns);
+  void FillInputReaderCounts();
+  void FillDevices(std::int64_t now_ns);
+  dds::DeviceStatus DeviceStatusOf(const DeviceKey& key, const Slot& slot,
+                                   const DeviceTracker& tracker, std::int64_t now_ns) const;
+
+  // Totals of released devices, so that service-wide totals cover every device ever seen.
+  struct ReleasedTotals {
+    std::uint64_t received = 0;
+    std::uint64_t accepted = 0;
+    std::uint64_t rejected = 0;
+    std::uint64_t seq_missing = 0;
+    std::uint64_t poses_published = 0;
+  };
+
+  const config::Config config_;
+  const OutputPolicyConfig policy_config_;
+  const std::int64_t status_period_ns_;
+  SampleQueue* queue_;
+  const WorkerEntities entities_;
+  const std::int64_t start_ns_;
+
+  std::vector<QueuedSample> pop_buffer_;
+  DeviceRegistry registry_;
+  std::vector<std::unique_ptr<Slot>> slots_;  // by DeviceRegistry slot; null when free
+  ReleasedTotals released_;
+  std::uint64_t publish_errors_ = 0;
+  dds::ServiceStatus status_;
+  msg::ServiceStatus status_msg_;
+};
+
+}  // namespace imupos::runtime
