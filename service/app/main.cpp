@@ -17,15 +17,16 @@
 #include "imupos/cli/program.hpp"
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/config/config.hpp"
-#include "imupos/dds/log.hpp"
 #include "imupos/dds/participant.hpp"
-#include "imupos/dds/service.hpp"
+#include "imupos/runtime/log.hpp"
+#include "imupos/runtime/service.hpp"
 
 namespace {
 
 namespace cfg = imupos::config;
 namespace cli = imupos::cli;
 namespace idds = imupos::dds;
+namespace irt = imupos::runtime;
 
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
@@ -113,7 +114,7 @@ bool LoadConfiguration(const Args& args, cfg::Config* config) {
   if (config->service.qos_profile_file.empty()) {
     config->service.qos_profile_file = idds::DefaultQosFile();
   }
-  const auto level = idds::ParseLogLevel(config->service.log_level);
+  const auto level = irt::ParseLogLevel(config->service.log_level);
   if (!level) {
     std::fprintf(stderr,
                  "imupos-service: service.log_level = %s: must be error | warn | info | "
@@ -121,35 +122,35 @@ bool LoadConfiguration(const Args& args, cfg::Config* config) {
                  config->service.log_level.c_str());
     return false;
   }
-  idds::SetLogLevel(*level);
-  idds::RouteFastDdsLogToStderr(*level);
+  irt::SetLogLevel(*level);
+  irt::RouteFastDdsLogToStderr(*level);
   return true;
 }
 
 // Starts the service and runs it until the stop flag is set; errors go to the service log.
 int Serve(const cfg::Config& config, const std::string& service_id) {
   try {
-    idds::ServiceOptions options;
+    irt::ServiceOptions options;
     options.service_id = service_id;
-    idds::Service service(config, options);
+    irt::Service service(config, options);
     service.Start();
     while (!cli::StopRequested()) {
       const timespec period{0, 20'000'000};  // 20 ms: how soon a signal is acted on
       nanosleep(&period, nullptr);
     }
-    idds::Log(idds::LogLevel::kInfo, "signal received: shutting down");
+    irt::Log(irt::LogLevel::kInfo, "signal received: shutting down");
     service.Stop();
-  } catch (const idds::ConfigConflict& e) {
-    idds::Log(idds::LogLevel::kError, "%s", e.what());
+  } catch (const irt::ConfigConflict& e) {
+    irt::Log(irt::LogLevel::kError, "%s", e.what());
     return kExitConfig;
   } catch (const idds::DdsError& e) {
-    idds::Log(idds::LogLevel::kError, "DDS set-up failed: %s", e.what());
+    irt::Log(irt::LogLevel::kError, "DDS set-up failed: %s", e.what());
     return kExitDds;
   } catch (const std::exception& e) {
-    idds::Log(idds::LogLevel::kError, "internal error: %s", e.what());
+    irt::Log(irt::LogLevel::kError, "internal error: %s", e.what());
     return kExitInternal;
   }
-  idds::Log(idds::LogLevel::kInfo, "stopped cleanly");
+  irt::Log(irt::LogLevel::kInfo, "stopped cleanly");
   return kExitOk;
 }
 

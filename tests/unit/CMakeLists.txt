@@ -10,7 +10,9 @@
 #   eval     the metrics, the naive baseline and the plots
 #   replay   imupos-replay on malformed input
 #   support  the test support's own readers (the loopback guard's /proc parsers)
-#   dds      the one IDL <-> core conversion point and the QoS file (with IMUPOS_BUILD_DDS)
+#   dds      the one IDL <-> imupos conversion point and the QoS file (with IMUPOS_BUILD_DDS)
+#   runtime  the service runtime's queue, output policy and per-device bookkeeping (with
+#            IMUPOS_BUILD_DDS)
 add_executable(imupos_unit_tests
   core/ring_buffer_test.cpp
   core/sample_gate_test.cpp
@@ -39,4 +41,5 @@ add_subdirectory(eval)
 add_subdirectory(replay)
 if(IMUPOS_BUILD_DDS)
   add_subdirectory(dds)
+  add_subdirectory(runtime)
 endif()
