@@ -1,8 +1,8 @@
 # Benchmarks (docs/performance.md): the estimator step against a minimal strapdown step, the
 # sample-to-pose latency of imupos-service against a bare DDS relay, and device scaling. Every
 # program ends by printing one `RESULT {json}` line; bench/run_all.sh [--smoke] runs them all.
-# CTest runs each in smoke mode (label bench, one at a time, no timing assertions: the line must
-# be printed, nothing more).
+# CTest runs each in smoke mode (label bench, one at a time, no timing assertions: the run must
+# succeed and print its line, nothing more).
 find_package(benchmark REQUIRED)
 # The tests' DDS profile and domains (tests/support), also when the tests are not built.
 if(NOT TARGET imupos_test_support)
@@ -68,12 +68,13 @@ if(TARGET imupos-service)
       --work ${CMAKE_CURRENT_BINARY_DIR}/work/scaling_batch)
 endif()
 
-# Smoke runs under CTest: each must print its RESULT line; timings are not judged.
+# Smoke runs under CTest (bench/smoke.sh): each must exit 0 (everything it measured ran) and print
+# its RESULT line; timings are not judged.
 enable_testing()
 foreach(name ${imupos_bench_smoke_tests})
-  add_test(NAME bench.${name} COMMAND ${imupos_bench_smoke_${name}})
-  set_tests_properties(bench.${name} PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "RESULT \\{")
+  add_test(NAME bench.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh ${imupos_bench_smoke_${name}})
+  set_tests_properties(bench.${name} PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 300)
 endforeach()
 # The DDS smoke runs are watched by the loopback guard (tests/support).
 if(COMMAND imupos_guard_dds_tests)

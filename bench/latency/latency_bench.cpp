@@ -33,6 +33,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -248,7 +249,7 @@ int main(int argc, char** argv) {
   }
   // The benchmark's DDS profile: the tests' own (loopback), or its UDP-only twin.
   const std::string dds_profile = ib::TestDdsProfile() + (transport == "shm" ? "" : "_udp");
-  mkdir(work.c_str(), 0755);
+  std::filesystem::create_directories(work);
   const std::string config_path = work + "/service_" + transport + ".yaml";
   {
     std::ofstream cfg(config_path);

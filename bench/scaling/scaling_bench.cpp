@@ -44,6 +44,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -420,7 +421,7 @@ int main(int argc, char** argv) {
     if (!search_given) st.search_duration_s = 1.0;
     if (fixed < 0) max_devices = std::min<std::size_t>(max_devices, 20);
   }
-  mkdir(st.work.c_str(), 0755);
+  std::filesystem::create_directories(st.work);
   idds::LoadQosProfiles(idds::DefaultQosFile());
   const auto rec = ib::RealisticRecording(kDeviceRateHz);
   const double load_before = ib::LoadAverage1();
