@@ -530,7 +530,10 @@ TEST_F(ServiceTest, DevicesBeyondMaximumRefusedAndSilentOnesReleased) {
   for (int i = 0; i < 6; ++i) {
     specs.push_back(Device("cap" + std::to_string(i), 70 + i));
   }
-  ChildProcess& pub = StartPublisher(specs, {"--pace", "8"});
+  // Twice real time (2400 readings/s in all): a loaded host that starves the service's listener
+  // for a moment must not overwrite readings in its reader's history (KEEP_LAST 256 per device),
+  // which nobody counts (the refusal counts below would come up short).
+  ChildProcess& pub = StartPublisher(specs, {"--pace", "2"});
   ASSERT_EQ(pub.Wait(seconds(60)), 0) << pub.Log();
   const std::uint64_t per_device = BuildStream(specs[0]).size();
   // The first four seen (the publisher writes cap0..cap5 in turn) are held, the others refused.
