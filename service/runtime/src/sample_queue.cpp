@@ -4,7 +4,7 @@
 
 namespace imupos::runtime {
 
-SampleQueue::SampleQueue(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 1)) {}
+SampleQueue::SampleQueue(std::size_t capacity) : ring_(capacity) {}
 
 bool SampleQueue::Push(const QueuedSample& entry) noexcept { return PushMany(&entry, 1) == 0; }
 
@@ -13,17 +13,16 @@ std::size_t SampleQueue::PushMany(const QueuedSample* entries, std::size_t count
   bool was_empty = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    was_empty = size_ == 0;
+    was_empty = ring_.empty();
     for (std::size_t i = 0; i < count; ++i) {
-      if (size_ == ring_.size()) {
+      if (ring_.full()) {  // never overwrite: the newest are dropped and counted
         dropped = count - i;
         break;
       }
-      ring_[(head_ + size_) % ring_.size()] = entries[i];
-      ++size_;
+      ring_.PushBack(entries[i]);
     }
-    if (size_ > high_water_.load(std::memory_order_relaxed)) {
-      high_water_.store(size_, std::memory_order_relaxed);
+    if (ring_.size() > high_water_.load(std::memory_order_relaxed)) {
+      high_water_.store(ring_.size(), std::memory_order_relaxed);
     }
   }
   if (dropped > 0) overflow_.fetch_add(dropped, std::memory_order_relaxed);
@@ -35,14 +34,13 @@ std::size_t SampleQueue::PushMany(const QueuedSample* entries, std::size_t count
 std::size_t SampleQueue::PopUntil(std::vector<QueuedSample>* out,
                                   std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
-  ready_.wait_until(lock, deadline, [this] { return size_ > 0 || woken_; });
+  ready_.wait_until(lock, deadline, [this] { return !ring_.empty() || woken_; });
   woken_ = false;
-  const std::size_t n = std::min(size_, out->size());
+  const std::size_t n = std::min(ring_.size(), out->size());
   for (std::size_t i = 0; i < n; ++i) {
-    (*out)[i] = ring_[head_];
-    head_ = (head_ + 1) % ring_.size();
+    (*out)[i] = ring_.front();
+    ring_.PopFront();
   }
-  size_ -= n;
   return n;
 }
 

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <vector>
 
+#include "imupos/core/ring_buffer.hpp"
 #include "imupos/core/types.hpp"
 #include "imupos/runtime/device_key.hpp"
 
@@ -42,13 +43,11 @@ class SampleQueue {
   std::uint64_t overflow_count() const noexcept {
     return overflow_.load(std::memory_order_relaxed);
   }
-  std::size_t capacity() const noexcept { return ring_.size(); }
+  std::size_t capacity() const noexcept { return ring_.capacity(); }
   std::size_t high_water() const noexcept { return high_water_.load(std::memory_order_relaxed); }
 
  private:
-  std::vector<QueuedSample> ring_;
-  std::size_t head_ = 0;  // next to pop
-  std::size_t size_ = 0;
+  core::RingBuffer<QueuedSample> ring_;  // oldest first: the next to pop is front()
   bool woken_ = false;
   std::mutex mutex_;
   std::condition_variable ready_;
