@@ -66,12 +66,7 @@ rm -f "$out"/{service,headset,listen}.log "$out"/{pose,truth}.csv "$out"/traject
 # this host have their own) and the port files of its domain.
 pids=()
 shm_files=()
-note_shm() {
-  local pid
-  for pid in "${pids[@]}"; do
-    shm_files+=($(grep -o '/dev/shm/fastrtps_[^ ]*' "/proc/$pid/maps" 2>/dev/null | sort -u || true))
-  done
-}
+note_shm() { shm_files+=($(imupos_mapped_shm "${pids[@]}")); }
 stale_shm() {
   local f
   for f in "${shm_files[@]}" $(imupos_domain_shm_port_files "$domain"); do
@@ -79,15 +74,10 @@ stale_shm() {
   done | sort -u
 }
 cleanup() {
-  local code=$? pid stale
+  local code=$? stale
   trap - EXIT INT TERM
   note_shm
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2>/dev/null || true
-    wait "$pid" 2>/dev/null || true
-  done
+  imupos_stop_pids "${pids[@]}"
   stale="$(stale_shm)"
   if [ -n "$stale" ]; then  # a process died without cleaning up: remove what nobody holds
     fastdds shm clean >/dev/null 2>&1 || true

@@ -46,6 +46,7 @@
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "matched.hpp"
 #include "proc.hpp"
 #include "recording.hpp"
 
@@ -123,15 +124,7 @@ ProbeResult RunProbe(int domain, const std::string& dds_profile, double rate_hz,
     fdds::DataReader* reader = participant.MakeReader(
         participant.MakeTopic(idds::kPoseTopic, new msg::PosePubSubType()),
         idds::kProfilePoseReader, &arrivals, fdds::StatusMask::data_available());
-    const bool matched = ib::WaitUntil(
-        [&] {
-          fdds::PublicationMatchedStatus pub;
-          fdds::SubscriptionMatchedStatus sub;
-          writer->get_publication_matched_status(pub);
-          reader->get_subscription_matched_status(sub);
-          return pub.current_count > 0 && sub.current_count > 0;
-        },
-        std::chrono::seconds(20));
+    const bool matched = ib::WaitMatched(writer, reader, std::chrono::seconds(20));
     if (!matched) {
       out.error = "no match";
       return out;

@@ -56,6 +56,7 @@
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
+#include "matched.hpp"
 #include "proc.hpp"
 #include "recording.hpp"
 
@@ -201,16 +202,8 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
       fdds::DataReader* status_reader = participant.MakeReader(
           participant.MakeTopic(idds::kStatusTopic, new msg::ServiceStatusPubSubType()),
           idds::kProfileStatusReader, &status, fdds::StatusMask::data_available());
-      const bool matched = ib::WaitUntil(
-          [&] {
-            fdds::PublicationMatchedStatus pub;
-            fdds::SubscriptionMatchedStatus sub;
-            writer->get_publication_matched_status(pub);
-            pose_reader->get_subscription_matched_status(sub);
-            return pub.current_count > 0 && sub.current_count > 0 &&
-                   (st.relay || status.count() > 0);
-          },
-          std::chrono::seconds(20));
+      const bool matched = ib::WaitMatched(writer, pose_reader, std::chrono::seconds(20),
+                                           [&] { return st.relay || status.count() > 0; });
       if (!matched) {
         pt.why = "no match with the service";
         pose_reader->set_listener(nullptr);

@@ -1,5 +1,6 @@
 # Shared by the scripts that start imupos DDS programs (scripts/demo.sh, tests/clients,
 # tests/docker, bench/run_all.sh). Sourced; defines nothing but the names below.
+# The functions use local variables only, and none calls exit.
 #
 # IMUPOS_DDS_PROFILE: the DDS profile every program they start is given (--dds-profile, or
 # service.dds_profile). Unset, it is loopback: tests, benchmarks and the one-machine demo keep
@@ -34,4 +35,23 @@ imupos_domain_in_use() {
     done < <(tail -n +2 "$f")
   done
   return 1
+}
+
+# The Fast DDS shared-memory files (/dev/shm/fastrtps_*) the processes $@ map now, one per line.
+imupos_mapped_shm() {
+  local pid
+  for pid in "$@"; do
+    grep -o '/dev/shm/fastrtps_[^ ]*' "/proc/$pid/maps" 2>/dev/null | sort -u || true
+  done
+}
+
+# Stops the processes $@ (children of this shell): SIGTERM, up to 5 s each to end, then SIGKILL.
+imupos_stop_pids() {
+  local pid
+  for pid in "$@"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "$@"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+  done
 }

@@ -16,23 +16,12 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # The Fast DDS shared-memory files of this test: those its processes map (noted while they run,
 # as other tests on this host create their own) and the port files of its domain.
 test_shm=()
-note_shm() {
-  local pid
-  for pid in "$@"; do
-    test_shm+=($(grep -o '/dev/shm/fastrtps_[^ ]*' "/proc/$pid/maps" 2>/dev/null | sort -u || true))
-  done
-}
+note_shm() { test_shm+=($(imupos_mapped_shm "$@")); }
 
 test_pids=()
 stop_all() {
-  local pid
   note_shm "${test_pids[@]}"
-  for pid in "${test_pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${test_pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2>/dev/null || true
-    wait "$pid" 2>/dev/null || true
-  done
+  imupos_stop_pids "${test_pids[@]}"
   test_pids=()
 }
 # After stop_all: none of this test's shared-memory files is left ($1: its domain).

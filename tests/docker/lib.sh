@@ -37,14 +37,9 @@ mkdir -p "$work"
 pids=()
 failed=1
 
+source "$IMUPOS_SOURCE_DIR/scripts/lib/dds.sh"
 cleanup() {
-  local pid
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$pid" 2>/dev/null || true
-    wait "$pid" 2>/dev/null || true
-  done
+  imupos_stop_pids "${pids[@]}"
   if [ "$failed" -eq 0 ]; then rm -rf "$work"; else echo "(logs kept in $work)"; fi
 }
 trap cleanup EXIT

@@ -43,3 +43,8 @@ if(IMUPOS_BUILD_DDS)
   add_subdirectory(dds)
   add_subdirectory(runtime)
 endif()
+
+# docs/architecture.md holds: its rooms exist and include only what they may.
+add_test(NAME Architecture.EachRoomIncludesOnlyWhatItMay
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/architecture_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Architecture.EachRoomIncludesOnlyWhatItMay PROPERTIES LABELS unit)
