@@ -158,8 +158,11 @@ stillness:
   # Unit: m/s^2. Range: > 0.
   horizontal_accel_limit_m_s2: 0.1
 
-  # Statistical detector: tilt drift rate the gyro attitude may have had since the last stop; the
-  # horizontal limit grows by g times this times the time since that stop.
+  # Tilt drift rate the gyro attitude may have at no angular rate. With
+  # attitude.gyro_rate_error_fraction of the rates turned through it makes the tilt budget: the
+  # most tilt the gyro may have drifted since the attitude was last levelled. The statistical
+  # detector's horizontal limit grows by g sin(budget); a stop whose tilt is larger than the budget
+  # teaches no motion tilt drift.
   # Unit: rad/s. Range: >= 0.
   tilt_drift_allowance_rad_s: 0.002
 
@@ -181,9 +184,11 @@ stillness:
 # observable without a magnetometer: the start heading defines nav x.
 alignment:
   # Rest needed before the first alignment, which takes roll, pitch and |g| from the mean specific
-  # force over it.
+  # force over it, and the sensor noise the stillness thresholds are scaled by. Short, so that a
+  # device moved soon after it starts (a headset put on, a foot already walking) aligns from the
+  # little rest it has; the biases are refined at every later rest of t_stop_max_s.
   # Unit: s. Range: > 0.
-  rest_s: 1.0
+  rest_s: 0.3
 
 # -------------------------------------------------------------------------------------------------
 # Bias: at each rest, the last rest_window still samples (the paper's N) give the zero biases of the

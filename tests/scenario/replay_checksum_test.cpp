@@ -22,7 +22,8 @@
 namespace imupos::scenario_test {
 namespace {
 
-constexpr std::uint64_t kExpectedChecksum = 0xea63e41a1364d6dcULL;  // onset margin
+constexpr std::uint64_t kExpectedChecksum =
+    0x1ce623e7809dfeadULL;  // interval rates, tilt budget, 0.3 s alignment
 
 class Fnv1a {
  public:

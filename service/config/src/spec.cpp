@@ -299,8 +299,11 @@ std::vector<Entry> MakeEntries() {
            "rotated to nav by the gyro attitude, that still counts as rest."),
       Real("stillness.tilt_drift_allowance_rad_s", kStillness,
            &StillnessConfig::tilt_drift_allowance_rad_s, AtLeast(0), "rad/s",
-           "Statistical detector: tilt drift rate the gyro attitude may have had since the last "
-           "stop; the horizontal limit grows by g times this times the time since that stop."),
+           "Tilt drift rate the gyro attitude may have at no angular rate. With "
+           "attitude.gyro_rate_error_fraction of the rates turned through it makes the tilt "
+           "budget: the most tilt the gyro may have drifted since the attitude was last levelled. "
+           "The statistical detector's horizontal limit grows by g sin(budget); a stop whose "
+           "tilt is larger than the budget teaches no motion tilt drift."),
       Real("stillness.steady_force_still_s", kStillness, &StillnessConfig::steady_force_still_s,
            Above(0), "s",
            "Statistical detector: during motion, a window test that says rest while the "
@@ -312,7 +315,10 @@ std::vector<Entry> MakeEntries() {
       // --- alignment: the first roll, pitch and |g| ---
       Real("alignment.rest_s", kAlignment, &AlignmentConfig::rest_s, Above(0), "s",
            "Rest needed before the first alignment, which takes roll, pitch and |g| from the "
-           "mean specific force over it."),
+           "mean specific force over it, and the sensor noise the stillness thresholds are "
+           "scaled by. Short, so that a device moved soon after it starts (a headset put on, a "
+           "foot already walking) aligns from the little rest it has; the biases are refined at "
+           "every later rest of t_stop_max_s."),
 
       // --- bias: taken at each rest ---
       Integer("bias.rest_window", kBias, &BiasConfig::rest_window, Between(1, 1000000), "samples",

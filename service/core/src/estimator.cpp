@@ -24,6 +24,9 @@
 namespace imupos::core {
 namespace {
 
+// A rest this long measures the noise fully (the gyro's window means included).
+constexpr double kCalibrationRestS = 1.0;
+
 // The state machine lives in this file only (internal linkage), so that the compiler may fold each
 // of its steps, most called from one place, into Step as one function: the per-sample cost stays
 // that of the single function it replaced.
@@ -35,7 +38,7 @@ class StateMachine {
         detector_(MakeRestDetector(c.stillness)),
         gates_(c.stillness, detector_->force_gates_apply()),
         estimates_(c.bias, c.stillness),
-        levelling_(c.attitude),
+        levelling_(c.attitude, c.stillness.tilt_drift_allowance_rad_s),
         tilt_(c.attitude),
         strapdown_(Strapdown::HistoryCapacity(detector_->lag_s(), c.integration.onset_margin_s)),
         lag_ns_(static_cast<std::int64_t>(detector_->lag_s() * kNsPerS)),
@@ -60,6 +63,7 @@ class StateMachine {
     std::int64_t rest_start_ns = 0;           // first sample of this rest
     std::int64_t motion_start_ns = 0;         // where this motion's integration restarted
     std::int64_t last_zupt_ns = 0;            // the last zero-velocity update
+    std::int64_t last_levelled_ns = 0;        // the attitude was last levelled (or aligned)
   };
 
   // Forgets the motion and the rest (after a gap, and on Reset): unaligned again.
@@ -74,6 +78,8 @@ class StateMachine {
   void StepStill(const ImuSample& s, double dt_s, bool rest_claimed) noexcept;
   void StepMoving(const ImuSample& s, double dt_s, bool rest_claimed) noexcept;
   void Align(const RestStats& st, std::int64_t t_ns) noexcept;
+  // The noise the detector and the levelling are scaled by, from the rest window.
+  void Calibrate() noexcept;
   // The still state from t_ns, for a rest whose first sample is rest_start_ns.
   void EnterRest(std::int64_t t_ns, std::int64_t rest_start_ns, bool has_estimate) noexcept;
   void StartMotion(std::int64_t t_ns) noexcept;
@@ -111,6 +117,9 @@ class StateMachine {
 
   MotionState state_ = MotionState::kUnaligned;
   bool ever_aligned_ = false;  // a re-alignment after a gap keeps heading and position
+  // The first alignment's rest was too short to measure the gyro's window-mean noise: measured
+  // again at the first rest of kCalibrationRestS.
+  bool calibration_pending_ = false;
   Times times_;
 };
 
@@ -123,6 +132,7 @@ void StateMachine::Reset() noexcept {
   pose_ = PoseEstimate{};
   still_info_ = StillnessInfo{};
   ever_aligned_ = false;
+  calibration_pending_ = false;
   ForgetMotion();
 }
 
@@ -138,7 +148,7 @@ void StateMachine::ForgetMotion() noexcept {
 }
 
 bool StateMachine::UpdateRestClaim(std::int64_t t_ns) noexcept {
-  const bool claimed = gates_.Confirm(*detector_, state_, t_ns, times_.last_zupt_ns,
+  const bool claimed = gates_.Confirm(*detector_, state_, t_ns, levelling_.tilt_budget_rad(),
                                       strapdown_.attitude(), estimates_.noise().gravity_m_s2);
   if (!claimed) {
     times_.rest_claimed_since_ns = -1;
@@ -169,7 +179,11 @@ void StateMachine::StepStill(const ImuSample& s, double dt_s, bool rest_claimed)
   // Zero-velocity update: velocity zero, position held, attitude by gyro plus re-levelling.
   strapdown_.HoldStill(s, dt_s, estimates_.bias().gyro_body_rad_s);
   const double still_s = NsToS(s.t_ns - times_.rest_start_ns);
-  if (levelling_.Relevels(still_s)) {
+  if (!levelling_.Relevels(still_s)) {
+    levelling_.Unlevelled(s.gyro_rad_s - estimates_.bias().gyro_body_rad_s, dt_s);
+  } else {
+    times_.last_levelled_ns = s.t_ns;
+    levelling_.Levelled();
     strapdown_.SetAttitude(
         levelling_.Relevel(strapdown_.attitude(), detector_->mean_accel(), dt_s, still_s));
   }
@@ -179,6 +193,13 @@ void StateMachine::StepStill(const ImuSample& s, double dt_s, bool rest_claimed)
     CompareRest(s.t_ns);
   }
   if (estimates_.RefreshDue(still_s)) estimates_.TakeBias(s.t_ns - lag_ns_, strapdown_.attitude());
+  if (calibration_pending_ && still_s >= kCalibrationRestS) {
+    RestStats st;
+    if (estimates_.Stats(s.t_ns - lag_ns_, &st)) {
+      estimates_.RefineNoise(st);
+      Calibrate();
+    }
+  }
 }
 
 void StateMachine::StepMoving(const ImuSample& s, double dt_s, bool rest_claimed) noexcept {
@@ -190,21 +211,32 @@ void StateMachine::StepMoving(const ImuSample& s, double dt_s, bool rest_claimed
   if (rest_claimed && RestClaimAge(s.t_ns) >= dwell_s) EnterStill(s.t_ns);
 }
 
+void StateMachine::Calibrate() noexcept {
+  const RestNoise& n = estimates_.noise();
+  levelling_.SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2);
+  // The spread of the gyro's window means (below the per-sample noise over sqrt(n) when the
+  // gyro wanders). A rest too short for it gives none: until a longer rest measures it, the
+  // window mean is judged against the per-sample noise, a loose bound that still sees a turn.
+  double window_mean_sigma = estimates_.window().GyroBlockMeanStd(
+      static_cast<std::int64_t>(config_.stillness.window_s * kNsPerS));
+  calibration_pending_ = window_mean_sigma <= 0.0;
+  if (calibration_pending_) window_mean_sigma = n.gyro_rad_s;
+  detector_->SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2, window_mean_sigma);
+}
+
 void StateMachine::Align(const RestStats& st, std::int64_t t_ns) noexcept {
   const bool first = !ever_aligned_;
   if (first) {
     estimates_.MeasureNoise(st);
-    const RestNoise& n = estimates_.noise();
-    levelling_.SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2);
-    detector_->SetNoise(n.accel_m_s2, n.gyro_rad_s, n.gravity_m_s2,
-                        estimates_.window().GyroBlockMeanStd(
-                            static_cast<std::int64_t>(config_.stillness.window_s * kNsPerS)));
+    Calibrate();
   } else {
     ++counters_.realignments;
   }
   strapdown_.Align(st.accel_mean, first);
   ever_aligned_ = true;
   estimates_.TakeAlignment(st, strapdown_.attitude());
+  times_.last_levelled_ns = t_ns;
+  levelling_.Levelled();
   EnterRest(t_ns, st.first_t_ns, true);
   result_.aligned_now = true;
 }
@@ -253,8 +285,11 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
     strapdown_.RemovePositionError(
         VelocityDriftPositionError(strapdown_.velocity(), motion_s, NsToS(t_ns - stop_ns)));
   }
-  // The tilt the motion left is measured once the rest's mean is good (CompareRest).
-  levelling_.EnterRest(strapdown_.attitude(), motion_s);
+  // The tilt the motion left is measured once the rest's mean is good (CompareRest). It grew
+  // since the attitude was last levelled: a rest too short to re-level (a pause, a false stop)
+  // stopped the velocity but not the tilt drift.
+  levelling_.EnterRest(strapdown_.attitude(),
+                       NsToS(std::max(stop_ns, times_.last_levelled_ns) - times_.last_levelled_ns));
   EnterRest(t_ns, t_ns, false);
   ++still_info_.transitions;
   result_.state_changed = true;
@@ -270,7 +305,9 @@ void StateMachine::CompareRest(std::int64_t t_ns) noexcept {
 
 void StateMachine::MovingStep(const ImuSample& s, double dt_s) noexcept {
   const StrapdownModel model = Model();
-  FollowTilt(strapdown_.Integrate(s, dt_s, model), dt_s, model);
+  const StrapdownStep step = strapdown_.Integrate(s, dt_s, model);
+  levelling_.Unlevelled(step.w_body_rad_s, dt_s);
+  FollowTilt(step, dt_s, model);
 }
 
 void StateMachine::Publish(std::int64_t t_ns) noexcept {
@@ -288,6 +325,7 @@ void StateMachine::Publish(std::int64_t t_ns) noexcept {
   still_info_.statistic = detector_->statistic();
   still_info_.threshold = detector_->threshold();
   still_info_.time_in_state_s = NsToS(t_ns - times_.state_since_ns);
+  still_info_.implausible_tilt_drifts = levelling_.implausible_drifts();
 }
 
 StepResult StateMachine::Step(const ImuSample& s) noexcept {

@@ -1,6 +1,12 @@
 #include "imupos/core/force_gates.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace imupos::core {
+namespace {
+constexpr double kHalfPi = 1.5707963267948966;
+}
 
 void ForceGates::Reset() noexcept {
   BeginRest();
@@ -9,7 +15,7 @@ void ForceGates::Reset() noexcept {
 }
 
 bool ForceGates::NoSustainedAcceleration(const RestDetector& detector, MotionState state,
-                                         std::int64_t t_ns, std::int64_t last_zupt_ns,
+                                         double tilt_budget_rad,
                                          const Eigen::Quaterniond& q_nav_body,
                                          double gravity_m_s2) const noexcept {
   if (state == MotionState::kStill) {
@@ -21,10 +27,9 @@ bool ForceGates::NoSustainedAcceleration(const RestDetector& detector, MotionSta
     return change.head<2>().norm() <= config_.horizontal_accel_limit_m_s2;
   }
   // A claim of rest during motion: the force must be near vertical in the gyro attitude,
-  // allowing for the tilt the gyro may have drifted since the last stop.
-  const double since_zupt_s = NsToS(t_ns - last_zupt_ns);
+  // allowing for the tilt the gyro may have drifted since it was last levelled.
   const double limit = config_.horizontal_accel_limit_m_s2 +
-                       gravity_m_s2 * config_.tilt_drift_allowance_rad_s * since_zupt_s;
+                       gravity_m_s2 * std::sin(std::min(tilt_budget_rad, kHalfPi));
   const Eigen::Vector3d f_nav = q_nav_body * detector.mean_accel();
   return f_nav.head<2>().norm() <= limit;
 }

@@ -11,6 +11,8 @@ void Levelling::Reset() noexcept {
   slowest_s_ = config_.relevel_max_time_constant_s;
   tilt_drift_rate_rad_s_ = 0.0;
   drift_rate_nav_.setZero();
+  implausible_drifts_ = 0;
+  tilt_budget_rad_ = 0.0;
 }
 
 void Levelling::ForgetRest() noexcept {
@@ -37,23 +39,31 @@ Eigen::Quaterniond Levelling::Relevel(const Eigen::Quaterniond& q_nav_body,
   return (RotationVectorToQuaternion(k * e) * q_nav_body).normalized();
 }
 
-void Levelling::EnterRest(const Eigen::Quaterniond& q_at_stop, double motion_s) noexcept {
+void Levelling::EnterRest(const Eigen::Quaterniond& q_at_stop, double unlevelled_s) noexcept {
   q_rest_entry_ = q_at_stop;
-  last_motion_s_ = motion_s;
+  last_motion_s_ = unlevelled_s;
+  rest_budget_rad_ = tilt_budget_rad_;
   rest_compared_ = false;
 }
 
-void Levelling::LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept {
-  if (last_motion_s_ < kMinMotionForDriftS) return;
+bool Levelling::LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept {
+  if (last_motion_s_ < kMinMotionForDriftS) return true;
   // What is left of the drift after the learned drift was removed (the yaw part is no tilt).
   Eigen::Vector3d e = TiltError(q_rest_entry_, f_mean_body_m_s2);
   e.z() = 0.0;
   const double rate = e.norm() / last_motion_s_;
+  if (e.norm() > rest_budget_rad_) {
+    // The evidence contradicts the drift model: what was learned from it is not trusted either.
+    ++implausible_drifts_;
+    drift_rate_nav_.setZero();
+    return false;
+  }
   tilt_drift_rate_rad_s_ =
       tilt_drift_rate_rad_s_ == 0.0
           ? rate
           : tilt_drift_rate_rad_s_ + kDriftGain * (rate - tilt_drift_rate_rad_s_);
   if (config_.learn_motion_tilt_drift) drift_rate_nav_ += kDriftGain * e / last_motion_s_;
+  return true;
 }
 
 }  // namespace imupos::core

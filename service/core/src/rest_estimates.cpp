@@ -33,6 +33,12 @@ void RestEstimates::MeasureNoise(const RestStats& st) noexcept {
   noise_.gravity_m_s2 = st.accel_mean.norm();
 }
 
+void RestEstimates::RefineNoise(const RestStats& st) noexcept {
+  const double gravity_m_s2 = noise_.gravity_m_s2;
+  MeasureNoise(st);
+  noise_.gravity_m_s2 = gravity_m_s2;
+}
+
 const Eigen::Vector3d& RestEstimates::GyroCentre(const RestStats& st) const noexcept {
   return config_.estimator == BiasEstimatorKind::kMedian ? st.gyro_median : st.gyro_clipped_mean;
 }

@@ -24,7 +24,7 @@ void Strapdown::ForgetMotion() noexcept {
 
 StrapdownStep Strapdown::Integrate(const ImuSample& s, double dt_s,
                                    const StrapdownModel& model) noexcept {
-  const Eigen::Vector3d w_mid = 0.5 * (w_prev_ + s.gyro_rad_s) - model.gyro_bias_rad_s;
+  const Eigen::Vector3d w_mid = s.gyro_rad_s - model.gyro_bias_rad_s;
   q_ = PropagateBodyRate(q_, w_mid, dt_s);
   if (model.drift_rate_nav_rad_s.squaredNorm() > 0.0) {
     q_ = (RotationVectorToQuaternion(model.drift_rate_nav_rad_s * dt_s) * q_).normalized();

@@ -143,6 +143,7 @@ void ToMsg(const core::StillnessInfo& stillness, std::uint64_t source_seq, std::
   out->threshold(stillness.threshold);
   out->time_in_state_s(stillness.time_in_state_s);
   out->transitions(stillness.transitions);
+  out->implausible_tilt_drifts(stillness.implausible_tilt_drifts);
 }
 
 core::StillnessInfo ToCore(const msg::Stillness& stillness) {
@@ -153,6 +154,7 @@ core::StillnessInfo ToCore(const msg::Stillness& stillness) {
   out.threshold = stillness.threshold();
   out.time_in_state_s = stillness.time_in_state_s();
   out.transitions = stillness.transitions();
+  out.implausible_tilt_drifts = stillness.implausible_tilt_drifts();
   return out;
 }
 

@@ -54,15 +54,23 @@ TEST(ForceGates, BeforeAlignmentEveryClaimStands) {
   EXPECT_TRUE(gates.Confirm(d, MotionState::kUnaligned, 0, 0, kLevel, kG));
 }
 
-TEST(ForceGates, DuringMotionTheForceMustBeNearVerticalWithAGrowingAllowance) {
-  StillnessConfig c;  // 0.1 m/s^2, widened by g * 0.002 rad/s per second since the stop
+TEST(ForceGates, DuringMotionTheForceMustBeNearVerticalWithinTheTiltBudget) {
+  StillnessConfig c;  // 0.1 m/s^2, widened by g sin(the tilt budget)
   ForceGates gates(c, true);
   FixedDetector d;
   d.Say(true, Eigen::Vector3d(0.15, 0, kG));
-  // Just after the stop the limit is 0.1 m/s^2; 3 s later 0.1 + 9.8 * 0.006 = 0.159 m/s^2.
-  EXPECT_FALSE(gates.Confirm(d, MotionState::kMoving, 0, 0, kLevel, kG));
+  // Just after levelling the limit is 0.1 m/s^2; with a budget of 6 mrad 0.1 + 9.8 * 0.006.
+  EXPECT_FALSE(gates.Confirm(d, MotionState::kMoving, 0, 0.0, kLevel, kG));
   gates.Reset();
-  EXPECT_TRUE(gates.Confirm(d, MotionState::kMoving, 3 * kNsPerSecond, 0, kLevel, kG));
+  EXPECT_TRUE(gates.Confirm(d, MotionState::kMoving, 0, 0.006, kLevel, kG));
+  // After a long fast motion (a budget of 0.3 rad) a real stop seen through a 0.25 rad tilt
+  // error still passes.
+  const Eigen::Quaterniond off(Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitX()));
+  d.Say(true, Eigen::Vector3d(0, 0, kG));
+  gates.Reset();
+  EXPECT_FALSE(gates.Confirm(d, MotionState::kMoving, 0, 0.006, off, kG));
+  EXPECT_TRUE(gates.Confirm(d, MotionState::kMoving, 0, 0.3, off, kG));
+  d.Say(true, Eigen::Vector3d(0.15, 0, kG));
   // The gyro attitude turns the force: a body tilted by 0.1 rad about y is level in nav.
   const Eigen::Quaterniond tilted(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
   d.Say(true, tilted.conjugate() * Eigen::Vector3d(0, 0, kG));

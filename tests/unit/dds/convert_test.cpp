@@ -147,6 +147,7 @@ TEST(Convert, StillnessRoundTrip) {
     s.threshold = 3.0;
     s.time_in_state_s = 0.125;
     s.transitions = 17;
+    s.implausible_tilt_drifts = 3;
     msg::Stillness m;
     ToMsg(s, 5, 123, &m);
     const core::StillnessInfo r = ToCore(ThroughCdr<msg::StillnessPubSubType>(m));
@@ -156,6 +157,7 @@ TEST(Convert, StillnessRoundTrip) {
     EXPECT_TRUE(Same(r.threshold, s.threshold));
     EXPECT_TRUE(Same(r.time_in_state_s, s.time_in_state_s));
     EXPECT_EQ(r.transitions, s.transitions);
+    EXPECT_EQ(r.implausible_tilt_drifts, s.implausible_tilt_drifts);
   }
 }
 

@@ -83,7 +83,7 @@ struct StillnessConfig {
 
 struct AlignmentConfig {
   // Rest needed before the first alignment (roll, pitch and |g| from its mean).
-  double rest_s = 1.0;
+  double rest_s = 0.3;
 };
 
 struct BiasConfig {

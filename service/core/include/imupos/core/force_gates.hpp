@@ -3,13 +3,16 @@
 // says whether the body turned.
 //   No sustained acceleration. During motion the detector's mean force, rotated to nav by the
 //   gyro attitude, must be within stillness.horizontal_accel_limit_m_s2 of vertical, widened by
-//   the tilt the gyro may have drifted since the last stop (g x tilt_drift_allowance_rad_s x
-//   that time). At rest it is compared with the rest's own mean force instead: a push shows,
-//   while a tilt left by the last motion (being re-levelled) cancels.
-//   Steady force. After long rotations the gyro attitude's tilt error can exceed any allowance,
-//   and an estimator that never stops again is the worst failure. During motion, a claim whose
-//   horizontal force stays within horizontal_accel_limit_m_s2 of where it started for
-//   steady_force_still_s is believed: a rest seen through a tilt error.
+//   g sin(the tilt the gyro may have drifted since it was last levelled: Levelling's tilt
+//   budget, from stillness.tilt_drift_allowance_rad_s and attitude.gyro_rate_error_fraction of
+//   the rates turned through). A fixed allowance per second is no bound after a long fast
+//   motion: a real stop then shows a tilt no gate would pass, and the device never stops again. At
+//   rest it is compared with the rest's own mean force instead: a push shows, while a tilt left by
+//   the last motion (being re-levelled) cancels. Steady force. After long rotations the gyro
+//   attitude's tilt error can exceed any allowance, and an estimator that never stops again is the
+//   worst failure. During motion, a claim whose horizontal force stays within
+//   horizontal_accel_limit_m_s2 of where it started for steady_force_still_s is believed: a rest
+//   seen through a tilt error.
 #pragma once
 
 #include <Eigen/Core>
@@ -44,21 +47,22 @@ class ForceGates {
   // Whether the detector says rest on this sample and, where the gates apply, the force agrees.
   // Call it once per sample, after detector.Update and before the state changes: the steady
   // force is timed over the samples on which the detector says rest and the first gate fails.
-  // last_zupt_ns: the last zero-velocity update; gravity_m_s2: |g| measured at the first rest.
+  // tilt_budget_rad: the most tilt the gyro attitude may have drifted since it was levelled;
+  // gravity_m_s2: |g| measured at the first rest.
   bool Confirm(const RestDetector& detector, MotionState state, std::int64_t t_ns,
-               std::int64_t last_zupt_ns, const Eigen::Quaterniond& q_nav_body,
+               double tilt_budget_rad, const Eigen::Quaterniond& q_nav_body,
                double gravity_m_s2) noexcept {
     if (!detector.still()) return false;
     if (!enabled_ || state == MotionState::kUnaligned) return true;
-    return NoSustainedAcceleration(detector, state, t_ns, last_zupt_ns, q_nav_body, gravity_m_s2) ||
+    return NoSustainedAcceleration(detector, state, tilt_budget_rad, q_nav_body, gravity_m_s2) ||
            SteadyForce(detector, state, t_ns, q_nav_body);
   }
 
  private:
   // Both for an aligned device whose detector says still, with the gates enabled; SteadyForce
   // only where the first gate fails.
-  bool NoSustainedAcceleration(const RestDetector& detector, MotionState state, std::int64_t t_ns,
-                               std::int64_t last_zupt_ns, const Eigen::Quaterniond& q_nav_body,
+  bool NoSustainedAcceleration(const RestDetector& detector, MotionState state,
+                               double tilt_budget_rad, const Eigen::Quaterniond& q_nav_body,
                                double gravity_m_s2) const noexcept;
   bool SteadyForce(const RestDetector& detector, MotionState state, std::int64_t t_ns,
                    const Eigen::Quaterniond& q_nav_body) noexcept;

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 
 #include "imupos/core/estimator_config.hpp"
 
@@ -25,7 +26,13 @@ class Levelling {
   // Share of each new tilt-drift measurement taken into the carried estimate.
   static constexpr double kDriftGain = 0.5;
 
-  explicit Levelling(const AttitudeConfig& config) : config_(config) { Reset(); }
+  // drift_allowance_rad_s: the tilt drift a gyro of this kind may have at no rate
+  // (stillness.tilt_drift_allowance_rad_s). With attitude.gyro_rate_error_fraction of the rates
+  // turned through it bounds the tilt a stop may show: more is not a drift to learn.
+  Levelling(const AttitudeConfig& config, double drift_allowance_rad_s)
+      : config_(config), drift_allowance_rad_s_(drift_allowance_rad_s) {
+    Reset();
+  }
 
   // Nothing learned: the slowest time constant is the configured maximum, no drift.
   void Reset() noexcept;
@@ -44,30 +51,47 @@ class Levelling {
                              const Eigen::Vector3d& f_body_m_s2, double dt_s,
                              double rest_age_s) const noexcept;
 
-  // A motion of motion_s ended with the attitude q_at_stop: its tilt is compared later.
-  void EnterRest(const Eigen::Quaterniond& q_at_stop, double motion_s) noexcept;
+  // The attitude was levelled (aligned, or re-levelled at rest): the tilt budget starts over.
+  void Levelled() noexcept { tilt_budget_rad_ = 0.0; }
+  // dt_s more of gyro-only attitude at the body rate w_body: the tilt budget grows.
+  void Unlevelled(const Eigen::Vector3d& w_body_rad_s, double dt_s) noexcept {
+    tilt_budget_rad_ +=
+        (drift_allowance_rad_s_ + config_.gyro_rate_error_fraction * w_body_rad_s.norm()) * dt_s;
+  }
+  // A stop with the attitude q_at_stop, unlevelled_s after the attitude was last levelled (the
+  // motion and any rest too short to re-level): its tilt is compared later.
+  void EnterRest(const Eigen::Quaterniond& q_at_stop, double unlevelled_s) noexcept;
   bool ComparisonDue(double rest_age_s) const noexcept {
     return !rest_compared_ && rest_age_s >= config_.rest_compare_s;
   }
   // The comparison is done for this rest (whether or not its statistics could be had).
   void MarkCompared() noexcept { rest_compared_ = true; }
-  // Learns from the rest's mean force (body) what tilt the last motion left.
-  void LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept;
+  // Learns from the rest's mean force (body) what tilt the last motion left. False when the
+  // tilt is larger than the gyro can have drifted since it was levelled (the tilt budget: a force
+  // that was no rest, a motion the gyro did not follow): nothing is learned, and it is counted.
+  bool LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept;
 
   double slowest_time_constant_s() const noexcept { return slowest_s_; }
+  double tilt_budget_rad() const noexcept { return tilt_budget_rad_; }
   // Measured at stops: gravity mismatch over motion time (rad/s; 0 before the first).
   double tilt_drift_rate_rad_s() const noexcept { return tilt_drift_rate_rad_s_; }
   // Learned drift to remove during motion (nav, rad/s; zero when not learning).
   const Eigen::Vector3d& drift_rate_nav_rad_s() const noexcept { return drift_rate_nav_; }
+  // Stops whose tilt was too large to be a drift (since Reset).
+  std::uint64_t implausible_drifts() const noexcept { return implausible_drifts_; }
 
  private:
   AttitudeConfig config_;
+  double drift_allowance_rad_s_;
+  double tilt_budget_rad_ = 0.0;  // the most tilt the gyro may have drifted since levelled
+  double rest_budget_rad_ = 0.0;  // the budget at this rest's stop
   double slowest_s_ = 0.0;
   Eigen::Quaterniond q_rest_entry_ = Eigen::Quaterniond::Identity();  // attitude at the stop
-  double last_motion_s_ = 0.0;  // duration of the motion that ended at this rest
+  double last_motion_s_ = 0.0;  // unlevelled time before this rest
   bool rest_compared_ = true;   // this rest's tilt comparison is done (or not wanted)
   double tilt_drift_rate_rad_s_ = 0.0;
   Eigen::Vector3d drift_rate_nav_ = Eigen::Vector3d::Zero();
+  std::uint64_t implausible_drifts_ = 0;
 };
 
 }  // namespace imupos::core

@@ -55,6 +55,9 @@ class RestEstimates {
 
   // The first rest's noise and |g| (st: its statistics).
   void MeasureNoise(const RestStats& st) noexcept;
+  // A longer rest measures the sensor noise again; |g| stays that of the alignment (the
+  // accelerometer bias in use is relative to it).
+  void RefineNoise(const RestStats& st) noexcept;
   const RestNoise& noise() const noexcept { return noise_; }
 
   // The alignment rest gives the first biases, with the attitude just aligned (always accepted:

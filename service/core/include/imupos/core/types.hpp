@@ -54,6 +54,8 @@ struct StillnessInfo {
   double threshold = 0.0;  // the threshold it is compared with
   double time_in_state_s = 0.0;
   std::uint64_t transitions = 0;  // number of still<->moving changes since start
+  // Stops whose tilt the gyro cannot have drifted: the learned motion tilt drift was dropped.
+  std::uint64_t implausible_tilt_drifts = 0;
 };
 
 // Biases as last estimated from a rest.
