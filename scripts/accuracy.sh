@@ -2,8 +2,8 @@
 # The accuracy report: a Monte Carlo over the paper's simulated moves (imupos-sim -> imupos-replay
 # -> imupos-eval) with the default configuration and with the paper's stillness detector, and on
 # the sensors' white noise alone (the error budget), plus the
-# real recordings in ../shared/data when present (BROAD against a naive strapdown baseline, x-io
-# loop closure). Writes docs/accuracy.md and a few plots under docs/accuracy/.
+# real recordings in ../shared/data when present (scripts/recordings.sh: every recording against
+# the plain causal strapdown). Writes docs/accuracy.md and a few plots under docs/accuracy/.
 #
 #   scripts/accuracy.sh                  # BUILD_DIR (default build), SEEDS (default 50), JOBS (2)
 #
@@ -134,98 +134,26 @@ for pick in "bmi forward_back_1m" "stim300 vertical_circle" "bmi angular_vertica
 done
 
 # ---- real recordings ----
-broad_md=""
-xio_md=""
-if [ -d "$data/broad" ]; then
-  : >"$work/onsets.txt"
-  for gt in "$data"/broad/*_gt.csv; do
-    trial="$(basename "$gt" _gt.csv)"
-    imu="$data/broad/${trial}_imu.csv"
-    [ -f "$imu" ] || continue
-    "$replay" --input "$imu" --output "$work/$trial.imupos.csv" 2>/dev/null
-    "$naive" --input "$imu" --output "$work/$trial.naive.csv" --restart-at-onsets "$gt" 2>/dev/null
-    short="${trial%%_*}"
-    for est in imupos naive; do
-      prefix=""
-      if [ "$est" = imupos ]; then prefix="$plots/broad_$short"; fi
-      "$evaluate" --traj "$work/$trial.$est.csv" --truth-broad "$gt" --json --label "BROAD $trial, $est" \
-        ${prefix:+--svg-prefix "$prefix"} >"$work/$trial.$est.txt"
-      awk -v t="$short" -v e="$est" '$1 == "ONSET" { print t, e, $2, $3, $4, $5, $6, $7 }' \
-        "$work/$trial.$est.txt" >>"$work/onsets.txt"
-      awk -v t="$short" -v e="$est" '/^RESULT/ { if (match($0, /"incl_rmse_deg":[^,}]*/)) {
-        s = substr($0, RSTART, RLENGTH); sub(/^[^:]*:/, "", s); print t, e, s } }' \
-        "$work/$trial.$est.txt" >>"$work/incl.txt"
-    done
+# Every recording against the plain causal strapdown (scripts/recordings.sh), with a few plots.
+rec_md=""
+if [ -d "$data" ] && BUILD_DIR="$build_dir" IMUPOS_SHARED_DATA_DIR="$data" \
+  "$root/scripts/recordings.sh" "$work/rec" >"$work/rec.log" 2>&1; then
+  rec_md="$(cat "$work/rec/report.md")"
+  for t in "$work"/rec/traj/*.imupos.csv; do
+    name="$(basename "$t" .imupos.csv)"
+    case "$name" in
+      14_* | 21_* | 30_*)
+        "$evaluate" --traj "$t" --truth-broad "$data/broad/${name}_gt.csv" --label "BROAD $name, imupos" \
+          --svg-prefix "$plots/broad_${name%%_*}" >/dev/null ;;
+      xio_short_walk)
+        "$evaluate" --traj "$t" --loop 0 13.4 35.7 40.2 --label "x-io short walk, imupos foot profile" \
+          --svg-prefix "$plots/xio_short_walk_foot" >/dev/null || true ;;
+    esac
   done
-  # Per trial and pooled: mean and median over onsets at each horizon.
-  broad_table() {  # filter (trial or "all") -> markdown rows
-    awk -v f="$1" '
-    function med(arr, n,  i, j, t) { for (i = 1; i < n; i++) for (j = i; j > 0 && arr[j - 1] > arr[j]; j--) { t = arr[j]; arr[j] = arr[j - 1]; arr[j - 1] = t }
-      return n % 2 ? arr[int(n / 2)] : (arr[n / 2 - 1] + arr[n / 2]) / 2 }
-    ($1 == f || f == "all") { for (h = 0; h < 5; h++) if ($(h + 4) != "nan") { k = $2 SUBSEP h; s[k] += $(h + 4); c[k]++; vals[k, c[k] - 1] = $(h + 4) } }
-    END {
-      split("0.5 1 2 3 5", hz, " ")
-      for (h = 0; h < 5; h++) {
-        line = "| " hz[h + 1] " s |"
-        for (e = 1; e <= 2; e++) { est = e == 1 ? "imupos" : "naive"; k = est SUBSEP h
-          n = c[k]; delete arr; for (i = 0; i < n; i++) arr[i] = vals[k, i]
-          mean[e] = n ? s[k] / n : -1; line = line sprintf(" %.4f / %.4f |", mean[e], n ? med(arr, n) : -1) }
-        ratio = mean[1] > 0 ? mean[2] / mean[1] : 0
-        line = line sprintf(" %.1fx |", ratio)
-        if (h >= 2) line = line (ratio >= 2 ? " met |" : " **not met** |"); else line = line " — |"
-        print line
-      }
-    }' "$work/onsets.txt"
-  }
-  readme_naive=("0.005" "0.02" "0.07" "0.17" "0.5")
-  broad_md+=$'\n### BROAD: displacement error after each motion onset (m), mean / median over onsets\n\n'
-  broad_md+=$'The README of the data (fair metric): for each motion onset after a rest, the error of the\n'
-  broad_md+=$'estimated displacement against the ground truth 0.5 … 5 s later, yaw aligned once per onset\n'
-  broad_md+=$'from the ground-truth attitude at that rest. The naive baseline (`imupos-naive\n'
-  broad_md+=$'--restart-at-onsets GT.csv`) is started again at every ground-truth onset: velocity zero,\n'
-  broad_md+=$'roll, pitch, |g| and gyro bias from the mean of the 1 s of rest before the onset (heading\n'
-  broad_md+=$'kept), then plain strapdown. That reproduces the README\x27s naive figures (about\n'
-  broad_md+=$'0.005 / 0.02 / 0.07 / 0.17 / 0.5 m); resetting only the velocity at each onset (keeping the\n'
-  broad_md+=$'first second\x27s alignment) is an order of magnitude worse and would flatter imupos.\n'
-  broad_md+=$'Target: imupos at least 2x better than naive (mean) at 2, 3 and 5 s.\n'
-  for f in $(awk '{ print $1 }' "$work/onsets.txt" | sort -u) all; do
-    if [ "$f" = all ]; then
-      name="both trials pooled"
-    else
-      name="trial $(basename "$(ls "$data"/broad/${f}_*_gt.csv)" _gt.csv)"
-    fi
-    broad_md+=$'\n'"**$name** ($(awk -v f="$f" '($1 == f || f == "all") && $2 == "imupos"' "$work/onsets.txt" | wc -l) onsets)"$'\n\n'
-    broad_md+=$'| horizon | imupos | naive | naive / imupos | ≥ 2x |\n|---|---|---|---|---|\n'
-    broad_md+="$(broad_table "$f")"$'\n'
-  done
-  broad_md+=$'\nREADME naive figures: '"${readme_naive[*]}"$' m at 0.5 / 1 / 2 / 3 / 5 s.\n'
-  broad_md+=$'\n### BROAD: inclination error during motion (RMSE over movement = 1 rows, deg)\n\n'
-  broad_md+=$'| trial | imupos | naive | target ≤ 1.5° |\n|---|---|---|---|\n'
-  broad_md+="$(awk '{ v[$1, $2] = $3; t[$1] = 1 } END { for (k in t) printf "| %s | %.3f | %.3f | %s |\n", k, v[k, "imupos"], v[k, "naive"], (v[k, "imupos"] <= 1.5 ? "met" : "**not met**") }' "$work/incl.txt" | sort)"$'\n'
-fi
-if [ -f "$data/xio/short_walk_imu.csv" ]; then
-  "$replay" --input "$data/xio/short_walk_imu.csv" --output "$work/xio.csv" 2>/dev/null
-  "$evaluate" --traj "$work/xio.csv" --loop 0 13.4 35.7 40.2 --json --label "x-io short walk, imupos" \
-    --svg-prefix "$plots/xio_short_walk" >"$work/xio.txt"
-  loop_m="$(awk '/^RESULT/ { if (match($0, /"loop_m":[^,}]*/)) { s = substr($0, RSTART, RLENGTH); sub(/^[^:]*:/, "", s); print s } }' "$work/xio.txt")"
-  loop_h="$(awk '/^RESULT/ { if (match($0, /"loop_horizontal_m":[^,}]*/)) { s = substr($0, RSTART, RLENGTH); sub(/^[^:]*:/, "", s); print s } }' "$work/xio.txt")"
-  xio_md+=$'\n### x-io short walk: loop closure\n\n'
-  xio_md+=$'Distance between the mean estimated positions over the rests 0–13.4 s and 35.7–40.2 s\n'
-  xio_md+=$'(`imupos-eval --loop 0 13.4 35.7 40.2`). x-io\x27s own offline (non-causal) result: 0.082 m.\n\n'
-  # The documented foot-mounted profile (config/profiles/foot_mounted.yaml), same recording.
-  "$replay" --config "$root/config/profiles/foot_mounted.yaml" --input "$data/xio/short_walk_imu.csv" \
-    --output "$work/xio_foot.csv" 2>/dev/null
-  "$evaluate" --traj "$work/xio_foot.csv" --loop 0 13.4 35.7 40.2 --json \
-    --label "x-io short walk, imupos foot_mounted profile" \
-    --svg-prefix "$plots/xio_short_walk_foot" >"$work/xio_foot.txt"
-  foot_m="$(awk '/^RESULT/ { if (match($0, /"loop_m":[^,}]*/)) { s = substr($0, RSTART, RLENGTH); sub(/^[^:]*:/, "", s); print s } }' "$work/xio_foot.txt")"
-  foot_h="$(awk '/^RESULT/ { if (match($0, /"loop_horizontal_m":[^,}]*/)) { s = substr($0, RSTART, RLENGTH); sub(/^[^:]*:/, "", s); print s } }' "$work/xio_foot.txt")"
-  xio_md+=$'| configuration | loop closure (3-D / horizontal) | target ≤ 0.1 m |\n|---|---|---|\n'
-  xio_md+="| default (hand-held / head-worn) | $loop_m m / $loop_h m | $(le "$loop_m" 0.1) |"$'\n'
-  xio_md+="| \`config/profiles/foot_mounted.yaml\` | $foot_m m / $foot_h m | $(le "$foot_m" 0.1) |"$'\n'
-  xio_md+=$'\nThe default detector finds no stance phase in a walk (a foot in stance is not still in the\n'
-  xio_md+=$'bench sense), so it applies no zero-velocity update between the two rests; the foot-mounted\n'
-  xio_md+=$'profile (40 ms window, stance-level threshold) finds them.\n'
+elif [ -d "$data" ]; then
+  echo "accuracy: scripts/recordings.sh failed:" >&2
+  cat "$work/rec.log" >&2
+  exit 1
 fi
 total_s=$(($(date +%s) - start_s))
 
@@ -337,19 +265,26 @@ paper_still() {
     b="$(basename "$f" _trajectory.svg)"
     echo "- $b: [trajectory](accuracy/${b}_trajectory.svg), [error](accuracy/${b}_error.svg), [stillness](accuracy/${b}_stillness.svg)"
   done
-  if [ -n "$broad_md$xio_md" ]; then
+  if [ -n "$rec_md" ]; then
     echo
     echo "## Real recordings (../shared/data)"
-    echo "$broad_md"
-    for f in "$plots"/broad_*_trajectory.svg; do
+    echo
+    echo "\`scripts/recordings.sh\` (run by this script): every recording against the plain causal"
+    echo "strapdown \`../shared/tools/plain_strapdown.py\` (gyro bias and level from the first"
+    echo "second, zero velocity while a simple window test says still, nothing else), BROAD with the"
+    echo "default configuration, PyShoe and x-io with \`config/profiles/foot_mounted.yaml\`. The"
+    echo "recording tier's \`Recordings.EveryRecordingHoldsItsMarginOverThePlainStrapdown\` holds"
+    echo "these figures as floors (issue 15's targets are higher: see \"Targets\" below)."
+    echo
+    echo "$rec_md"
+    echo
+    for f in "$plots"/broad_*_trajectory.svg "$plots"/xio_*_trajectory.svg; do
       [ -f "$f" ] || continue
       b="$(basename "$f" _trajectory.svg)"
-      echo "- $b (imupos): [displacement snippets](accuracy/${b}_trajectory.svg), [errors](accuracy/${b}_error.svg), [stillness](accuracy/${b}_stillness.svg)"
+      echo "- $b (imupos): [trajectory](accuracy/${b}_trajectory.svg), [stillness](accuracy/${b}_stillness.svg)"
     done
-    echo "$xio_md"
-    if [ -f "$plots/xio_short_walk_trajectory.svg" ]; then
-      echo "- x-io: [trajectory](accuracy/xio_short_walk_trajectory.svg), [stillness](accuracy/xio_short_walk_stillness.svg)"
-    fi
+    echo
+    /usr/bin/python3 "$root/scripts/lib/recordings_report.py" "$work/rec/results.tsv" --targets
   else
     echo
     echo "The real recordings were not found under $data: their section is left out."

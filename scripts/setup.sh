@@ -11,6 +11,7 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
   iproute2 util-linux  # ip and unshare: the network namespaces the DDS tests make for themselves
+  python3 python3-numpy  # ../shared/tools/plain_strapdown.py, the baseline of the recording tier
 )
 
 missing=()

@@ -12,3 +12,11 @@ add_test(NAME ReplayTool.RunsOnEveryRecordingAndReportsRejects
                  ${IMUPOS_SHARED_DATA_DIR})
 set_tests_properties(ReplayTool.RunsOnEveryRecordingAndReportsRejects
                      PROPERTIES LABELS recordings SKIP_RETURN_CODE 77)
+
+get_filename_component(IMUPOS_SHARED_TOOLS_DIR "${IMUPOS_SHARED_DATA_DIR}/../tools" ABSOLUTE)
+add_test(NAME Recordings.EveryRecordingHoldsItsMarginOverThePlainStrapdown
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plain_strapdown_test.sh ${CMAKE_BINARY_DIR}
+                 ${IMUPOS_SHARED_DATA_DIR} ${IMUPOS_SHARED_TOOLS_DIR})
+set_tests_properties(Recordings.EveryRecordingHoldsItsMarginOverThePlainStrapdown
+                     PROPERTIES LABELS recordings SKIP_RETURN_CODE 77 TIMEOUT 600
+                                DEPENDS "ReplayTool.RunsOnEveryRecordingAndReportsRejects")

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 namespace imupos::eval {
 namespace {
@@ -285,6 +287,88 @@ LoopMetrics EvaluateLoop(const Estimate& est, double rest1_start_s, double rest1
     m.distance_m = d.norm();
     m.horizontal_m = d.head<2>().norm();
   }
+  return m;
+}
+
+bool ReadFootGroundTruth(const std::string& path, std::vector<FootTruthRow>* out,
+                         std::string* error) {
+  static const std::vector<std::string> kCols = {"t_s", "px_m", "py_m", "pz_m"};
+  csv::NumericCsv csv;
+  if (!csv::ReadNumericCsv(path, kCols, &csv, error)) return false;
+  std::size_t idx[4];
+  for (std::size_t i = 0; i < 4; ++i) idx[i] = *csv.Column(kCols[i]);
+  std::optional<std::size_t> zv;
+  for (const std::string& name : csv.header) {
+    if (!zv && name.rfind("zv_", 0) == 0) zv = csv.Column(name);
+  }
+  out->clear();
+  out->reserve(csv.rows.size());
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const auto& c = csv.rows[i];
+    FootTruthRow g;
+    g.t_s = c[idx[0]];
+    g.p_m = {c[idx[1]], -c[idx[2]], c[idx[3]]};
+    if (zv) g.zero_velocity = c[*zv] == 1.0 ? 1 : 0;
+    if (!std::isfinite(g.t_s) || (!out->empty() && !(g.t_s > out->back().t_s))) {
+      *error = path + ":" + std::to_string(csv.line_numbers[i]) + ": time not increasing";
+      return false;
+    }
+    out->push_back(g);
+  }
+  return true;
+}
+
+FootMetrics EvaluateFoot(const Estimate& est, const std::vector<FootTruthRow>& gt) {
+  FootMetrics m;
+  std::vector<Eigen::Vector2d> e, t;
+  std::size_t stance = 0, still = 0, both = 0;
+  double last_still_s = kNaN;
+  auto gt_less = [](const FootTruthRow& r, double ts) { return r.t_s < ts; };
+  for (const EstimateRow& row : est) {
+    const auto it = std::lower_bound(gt.begin(), gt.end(), row.t_s - 1e-7, gt_less);
+    if (it == gt.end() || std::fabs(it->t_s - row.t_s) > 1e-6) continue;
+    ++m.rows;
+    if (!row.valid) continue;
+    ++m.valid_rows;
+    if (std::isnan(m.aligned_at_s)) {
+      m.aligned_at_s = row.t_s;
+      last_still_s = row.t_s;
+      m.longest_without_still_s = 0.0;
+    }
+    e.push_back(row.p_nav_m.head<2>());
+    t.push_back(it->p_m.head<2>());
+    if (row.still) {
+      m.longest_without_still_s = std::max(m.longest_without_still_s, row.t_s - last_still_s);
+      last_still_s = row.t_s;
+    }
+    if (it->zero_velocity >= 0) {
+      stance += it->zero_velocity == 1 ? 1 : 0;
+      still += row.still ? 1 : 0;
+      both += row.still && it->zero_velocity == 1 ? 1 : 0;
+    }
+  }
+  if (e.empty()) {
+    m.mean_error_2d_m = std::numeric_limits<double>::infinity();
+    return m;
+  }
+  if (!est.empty() && std::isfinite(last_still_s)) {
+    m.longest_without_still_s = std::max(m.longest_without_still_s, est.back().t_s - last_still_s);
+  }
+  // Both tracks from their first valid row; the rotation about z that best maps e onto t.
+  const Eigen::Vector2d e0 = e.front(), t0 = t.front();
+  double c = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const Eigen::Vector2d a = e[i] - e0, b = t[i] - t0;
+    c += a.dot(b);
+    s += a.x() * b.y() - a.y() * b.x();
+  }
+  m.yaw_rad = std::atan2(s, c);
+  const Eigen::Rotation2Dd r(m.yaw_rad);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) sum += (r * (e[i] - e0) - (t[i] - t0)).norm();
+  m.mean_error_2d_m = sum / static_cast<double>(e.size());
+  if (stance > 0) m.stance_recall = static_cast<double>(both) / static_cast<double>(stance);
+  if (still > 0) m.stance_precision = static_cast<double>(both) / static_cast<double>(still);
   return m;
 }
 

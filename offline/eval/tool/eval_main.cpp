@@ -26,7 +26,8 @@ constexpr int kExitFile = cli::kExitFailure;
 
 constexpr const char* kUsage =
     "usage: imupos-eval --traj TRAJ.csv (--truth-sim TRUTH.csv | --truth-broad GT.csv |\n"
-    "                   --loop R1_START R1_END R2_START R2_END) [--svg-prefix PATH] [--json]\n"
+    "                   --truth-foot GT.csv | --loop R1_START R1_END R2_START R2_END)\n"
+    "                   [--svg-prefix PATH] [--json]\n"
     "                   [--label TEXT]\n"
     "\n"
     "Compares TRAJ.csv (t_s,px_m,...,qz,still and optionally valid,state,still_stat,\n"
@@ -38,6 +39,10 @@ constexpr const char* kUsage =
     "                      skipped): displacement error 0.5/1/2/3/5 s after each motion onset,\n"
     "                      yaw aligned per onset at the rest, and the inclination RMSE in motion;\n"
     "                      one line per onset: ONSET rest_end_s e0.5 e1 e2 e3 e5 (m)\n"
+    "  --truth-foot FILE   foot-mounted walk truth (t_s,px_m,py_m,pz_m[,zv_*]; PyShoe's mirrored\n"
+    "                      horizontal frame): PyShoe's mean 2-D error after the best rotation\n"
+    "                      about z (infinite when never aligned), the time of alignment, and\n"
+    "                      stance recall / precision against the zv_ labels\n"
     "  --loop A B C D      closed loop: distance between the mean positions over [A,B] and\n"
     "                      [C,D] (s)\n"
     "  --svg-prefix PATH   write PATH_trajectory.svg, PATH_error.svg, PATH_stillness.svg\n"
@@ -48,7 +53,7 @@ constexpr const char* kUsage =
 const cli::Program kProgram{"imupos-eval", kUsage};
 
 struct Args {
-  std::string traj_path, sim_path, broad_path, svg_prefix, label;
+  std::string traj_path, sim_path, broad_path, foot_path, svg_prefix, label;
   bool json = false, loop = false;
   double loop_t[4] = {0, 0, 0, 0};
 };
@@ -83,6 +88,8 @@ cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
       value(&a->sim_path);
     } else if (k == "--truth-broad") {
       value(&a->broad_path);
+    } else if (k == "--truth-foot") {
+      value(&a->foot_path);
     } else if (k == "--svg-prefix") {
       value(&a->svg_prefix);
     } else if (k == "--label") {
@@ -96,9 +103,11 @@ cli::Parsed ParseArgs(int argc, char** argv, Args* a) {
     }
   }
   if (a->traj_path.empty()) throw UsageError("--traj is required");
-  const int modes =
-      (a->sim_path.empty() ? 0 : 1) + (a->broad_path.empty() ? 0 : 1) + (a->loop ? 1 : 0);
-  if (modes != 1) throw UsageError("give exactly one of --truth-sim, --truth-broad, --loop");
+  const int modes = (a->sim_path.empty() ? 0 : 1) + (a->broad_path.empty() ? 0 : 1) +
+                    (a->foot_path.empty() ? 0 : 1) + (a->loop ? 1 : 0);
+  if (modes != 1) {
+    throw UsageError("give exactly one of --truth-sim, --truth-broad, --truth-foot, --loop");
+  }
   return cli::Parsed::kRun;
 }
 
@@ -249,6 +258,31 @@ int RunLoop(const Args& args, const Estimate& est, const std::string& title, Jso
   return cli::kExitOk;
 }
 
+int RunFoot(const Args& args, const Estimate& est, JsonLine* j) {
+  std::string err;
+  std::vector<FootTruthRow> gt;
+  if (!ReadFootGroundTruth(args.foot_path, &gt, &err)) {
+    std::cerr << "imupos-eval: " << err << "\n";
+    return kExitFile;
+  }
+  const FootMetrics m = EvaluateFoot(est, gt);
+  std::printf("  rows matched %zu, valid %zu, aligned at %.3f s\n", m.rows, m.valid_rows,
+              m.aligned_at_s);
+  std::printf("  mean 2-D error %.4f m (yaw %.2f deg)\n", m.mean_error_2d_m,
+              m.yaw_rad * kDegPerRad);
+  std::printf("  stance recall %.3f precision %.3f, longest without a still row %.2f s\n",
+              m.stance_recall, m.stance_precision, m.longest_without_still_s);
+  j->Add("mode", "foot")
+      .Add("rows", static_cast<double>(m.rows))
+      .Add("valid_rows", static_cast<double>(m.valid_rows))
+      .Add("aligned_at_s", m.aligned_at_s)
+      .Add("mean_error_2d_m", m.mean_error_2d_m)
+      .Add("stance_recall", m.stance_recall)
+      .Add("stance_precision", m.stance_precision)
+      .Add("longest_without_still_s", m.longest_without_still_s);
+  return cli::kExitOk;
+}
+
 int Run(const Args& args) {
   std::string err;
   Estimate est;
@@ -262,6 +296,7 @@ int Run(const Args& args) {
   std::printf("imupos-eval: %s (%zu rows)\n", args.traj_path.c_str(), est.size());
   const int code = !args.sim_path.empty()     ? RunSim(args, est, title, &j)
                    : !args.broad_path.empty() ? RunBroad(args, est, title, &j)
+                   : !args.foot_path.empty()  ? RunFoot(args, est, &j)
                                               : RunLoop(args, est, title, &j);
   if (code != cli::kExitOk) return code;
   if (args.json) std::printf("RESULT %s\n", j.str().c_str());

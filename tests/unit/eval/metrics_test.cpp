@@ -231,6 +231,63 @@ TEST(LoopMetrics, DistanceBetweenRestMeans) {
   EXPECT_TRUE(std::isnan(EvaluateLoop(est, 50, 60, 0, 1).distance_m));
 }
 
+TEST(FootMetrics, ARotatedShiftedCopyOfTheTruthHasZeroErrorAndItsYaw) {
+  std::vector<FootTruthRow> gt(200);
+  Estimate est(200);
+  const Eigen::Rotation2Dd turn(-0.7);  // the estimate's heading differs by -0.7 rad
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.01 * k;
+    gt[k].t_s = t;
+    gt[k].p_m = {std::sin(t), 0.3 * t, 0.1};
+    gt[k].zero_velocity = k % 50 < 10 ? 1 : 0;
+    est[k].t_s = t;
+    const Eigen::Vector2d h = turn * (gt[k].p_m.head<2>() - gt[0].p_m.head<2>());
+    est[k].p_nav_m = {h.x() + 5.0, h.y() - 2.0, 0.0};
+    est[k].still = k % 50 < 5;  // half of each stance found, nothing else
+  }
+  const FootMetrics m = EvaluateFoot(est, gt);
+  EXPECT_EQ(m.rows, 200u);
+  EXPECT_NEAR(m.mean_error_2d_m, 0.0, 1e-12);
+  EXPECT_NEAR(m.yaw_rad, 0.7, 1e-9);
+  EXPECT_NEAR(m.stance_recall, 0.5, 1e-12);
+  EXPECT_NEAR(m.stance_precision, 1.0, 1e-12);
+  EXPECT_NEAR(m.longest_without_still_s, 0.46, 1e-9);
+}
+
+TEST(FootMetrics, CountsFromTheFirstValidRowAndNeverAlignedIsInfinite) {
+  std::vector<FootTruthRow> gt(100);
+  Estimate est(100);
+  for (int k = 0; k < 100; ++k) {
+    gt[k].t_s = est[k].t_s = 0.01 * k;
+    gt[k].p_m = {0.01 * k, 0, 0};
+    est[k].p_nav_m = {0.01 * k + (k >= 50 ? 0.2 : 0.0), 0, 0};  // 0.2 m off from row 50
+    est[k].valid = k >= 20;
+  }
+  const FootMetrics m = EvaluateFoot(est, gt);
+  EXPECT_EQ(m.valid_rows, 80u);
+  EXPECT_NEAR(m.aligned_at_s, 0.2, 1e-12);
+  EXPECT_TRUE(std::isnan(m.stance_recall));  // no labels
+  EXPECT_GT(m.mean_error_2d_m, 0.0);
+  EXPECT_LT(m.mean_error_2d_m, 0.2);
+  for (auto& row : est) row.valid = false;
+  EXPECT_TRUE(std::isinf(EvaluateFoot(est, gt).mean_error_2d_m));
+}
+
+TEST(FootMetrics, ReadsTheMirroredTruthRightHanded) {
+  const std::string path = ::testing::TempDir() + "imupos_foot_gt.csv";
+  {
+    std::ofstream f(path);
+    f << "t_s,px_m,py_m,pz_m,zv_best_shoe\n0,1,2,3,1\n0.005,1.5,2.5,3,0\n";
+  }
+  std::vector<FootTruthRow> gt;
+  std::string err;
+  ASSERT_TRUE(ReadFootGroundTruth(path, &gt, &err)) << err;
+  ASSERT_EQ(gt.size(), 2u);
+  EXPECT_EQ(gt[0].p_m, Eigen::Vector3d(1, -2, 3));
+  EXPECT_EQ(gt[0].zero_velocity, 1);
+  EXPECT_EQ(gt[1].zero_velocity, 0);
+}
+
 TEST(SampleEstimate, InterpolatesAndRefusesOutsideOrInvalid) {
   Estimate est(3);
   for (int k = 0; k < 3; ++k) {

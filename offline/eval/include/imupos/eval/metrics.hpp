@@ -130,6 +130,35 @@ struct LoopMetrics {
 LoopMetrics EvaluateLoop(const Estimate& est, double rest1_start_s, double rest1_end_s,
                          double rest2_start_s, double rest2_end_s);
 
+// ---- foot-mounted walks (PyShoe) ----
+
+struct FootTruthRow {
+  double t_s = 0.0;
+  Eigen::Vector3d p_m = Eigen::Vector3d::Zero();  // foot position, right-handed z up
+  int zero_velocity = -1;  // the truth-tuned zero-velocity label: 1, 0, or -1 (none)
+};
+// t_s,px_m,py_m,pz_m and the first zv_* column if there is one. The recordings' horizontal
+// frame is mirrored: y is negated here, so the truth is right-handed like the estimate.
+bool ReadFootGroundTruth(const std::string& path, std::vector<FootTruthRow>* out,
+                         std::string* error);
+
+struct FootMetrics {
+  std::size_t rows = 0;        // estimate rows with a truth row at the same time
+  std::size_t valid_rows = 0;  // of which aligned
+  double aligned_at_s = kNaN;  // first valid row; NaN: never aligned
+  // PyShoe's metric: the mean over the valid rows of the horizontal distance between estimate
+  // and truth, both moved to start at the first valid row and the estimate turned about z by
+  // the least-squares rotation (yaw is unobservable). Infinite when never aligned.
+  double mean_error_2d_m = kNaN;
+  double yaw_rad = kNaN;
+  // Stance detection against the oracle labels (scoring only; NaN without labels): share of
+  // labelled stance rows the estimate called still, and of still rows that are labelled stance.
+  double stance_recall = kNaN;
+  double stance_precision = kNaN;
+  double longest_without_still_s = kNaN;  // longest valid stretch with no still row
+};
+FootMetrics EvaluateFoot(const Estimate& est, const std::vector<FootTruthRow>& gt);
+
 // ---- statistics ----
 
 // Median and p-th quantile (linear between order statistics, p in [0, 1]) of the finite values.

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Every recording against the plain causal strapdown (../shared/tools/plain_strapdown.py), with
+# scripts/recordings.sh: the pooled BROAD ratios, the trials that are worse than 1.5x the plain
+# strapdown, the PyShoe walks and the x-io loop may not fall below what the estimator measures
+# today (docs/accuracy.md has the tables; issue 15's targets are higher and not yet met).
+# Exit 77 (skipped) when the data or the plain strapdown tool is absent.
+#   plain_strapdown_test.sh BUILD_DIR DATA_DIR TOOLS_DIR
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+build="$1" data="$2" tools="$3"
+if [ ! -d "$data" ] || [ ! -f "$tools/plain_strapdown.py" ]; then
+  echo "SKIP: $data or $tools/plain_strapdown.py absent (../shared not beside the checkout)"
+  exit 77
+fi
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+BUILD_DIR="$build" IMUPOS_SHARED_DATA_DIR="$data" IMUPOS_SHARED_TOOLS_DIR="$tools" \
+  "$here/../../scripts/recordings.sh" "$out"
+cat "$out/report.md"
+/usr/bin/python3 "$here/../../scripts/lib/recordings_report.py" "$out/results.tsv" --summary |
+  tee "$out/summary.txt"
+failed=0
+# check KEY OP LIMIT WHY: OP is >= or <=
+check() {
+  local value
+  value="$(awk -v k="$1" '$1 == k { print $2 }' "$out/summary.txt")"
+  if [ -z "$value" ]; then
+    echo "FAIL: $1 missing from the summary"
+    failed=1
+    return
+  fi
+  if awk -v v="$value" -v op="$2" -v l="$3" 'BEGIN { exit !((op == ">=") ? v + 0 >= l + 0 : v + 0 <= l + 0) }'; then
+    echo "ok: $1 = $value $2 $3 ($4)"
+  else
+    echo "FAIL: $1 = $value, must be $2 $3 ($4)"
+    failed=1
+  fi
+}
+# Measured 1.26 / 1.66 / 1.76 (pooled plain / imupos at 2 / 3 / 5 s).
+check broad_pooled_ratio_2s ">=" 1.15 "BROAD pooled, 2 s"
+check broad_pooled_ratio_3s ">=" 1.5 "BROAD pooled, 3 s"
+check broad_pooled_ratio_5s ">=" 1.6 "BROAD pooled, 5 s"
+# Measured 3 (16 at 3 and 5 s, 30 at 3 s, 25 at 1 s); the rule is none.
+check "broad_trials_worse_than_1.5x" "<=" 3 "trials worse than 1.5x the plain strapdown from 1 s"
+check broad_incl_rmse_mean_deg "<=" 1.1 "mean inclination RMSE during motion, measured 0.96 deg"
+# Measured 0.17 m, every walk aligned, one after 2 s (its first rest is under a second).
+check pyshoe_median_m "<=" 0.2 "PyShoe median mean 2-D error"
+check pyshoe_never_aligned "<=" 0 "PyShoe walks never aligned"
+check pyshoe_aligned_after_2s "<=" 1 "PyShoe walks aligned after 2 s"
+check xio_short_walk_loop_horizontal_m "<=" 0.075 "x-io loop, horizontal, measured 0.058 m"
+exit "$failed"
