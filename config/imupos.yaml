@@ -36,19 +36,19 @@ gate:
   # Largest accepted |component| of a specific-force sample; beyond it the sensor saturated or the
   # value is corrupt.
   # The default is a 16 g accelerometer range.
-  # Unit: m/s^2. Range: > 0.
+  # Unit: m/s^2. Range: [10, 10000].
   accel_range_m_s2: 156.9064
 
   # Largest accepted |component| of an angular-rate sample; beyond it the sensor saturated or the
   # value is corrupt.
   # The default is a 2000 deg/s gyro range.
-  # Unit: rad/s. Range: > 0.
+  # Unit: rad/s. Range: [0.1, 1000].
   gyro_range_rad_s: 34.906585039886586
 
   # A time step longer than this is a gap that integration cannot bridge: the device is re-aligned
   # at its next rest.
   # Real recordings show dropouts of 12-18 ms at 400 Hz; those are bridged.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.0001, 10].
   max_gap_s: 0.1
 
 # -------------------------------------------------------------------------------------------------
@@ -96,12 +96,12 @@ stillness:
 
   # Paper detector: length of the steps over which the specific force is averaged before two steps
   # are compared.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.001, 10].
   step_s: 0.5
 
   # Statistical detector: length of the sliding window over which the noise-normalised accelerometer
   # and gyro energy is averaged.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.001, 10].
   window_s: 0.1
 
   # Statistical detector: rest while the window's normalised energy stays below this multiple of its
@@ -139,7 +139,7 @@ stillness:
   # After a motion, how long the test (either detector) must say rest before the device counts as
   # still, so that brief pauses inside a move are not rests.
   # For a foot-mounted IMU keep it below the stance phase, which is shorter than 0.3 s.
-  # Unit: s. Range: >= 0.
+  # Unit: s. Range: [0, 60].
   min_still_s: 0.1
 
   # Estimated speed above which a claimed rest must hold for fast_min_still_s instead, since an
@@ -150,7 +150,7 @@ stillness:
 
   # How long a rest claimed above fast_speed_m_s must hold before the device counts as still, so
   # that the middle of a smooth move is not a stop.
-  # Unit: s. Range: >= 0.
+  # Unit: s. Range: [0, 60].
   fast_min_still_s: 0.5
 
   # Statistical detector: largest horizontal part of the window-mean specific force, rotated to nav
@@ -171,12 +171,12 @@ stillness:
   # After long rotations the gyro attitude's tilt error can exceed any allowance, and an estimator
   # that never stops again is the worst failure. A smooth move changes its horizontal force (it
   # accelerates, then brakes); a rest seen through a tilt error keeps it constant.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.001, 60].
   steady_force_still_s: 1.0
 
   # Time still before a bias is taken (the paper's t_stopMax).
   # Longer gives a better bias from more samples, but fewer rests qualify.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.001, 3600].
   t_stop_max_s: 1.0
 
 # -------------------------------------------------------------------------------------------------
@@ -187,7 +187,7 @@ alignment:
   # force over it, and the sensor noise the stillness thresholds are scaled by. Short, so that a
   # device moved soon after it starts (a headset put on, a foot already walking) aligns from the
   # little rest it has; the biases are refined at every later rest of t_stop_max_s.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.01, 60].
   rest_s: 0.3
 
 # -------------------------------------------------------------------------------------------------
@@ -227,7 +227,7 @@ bias:
 attitude:
   # While still, time constant with which roll and pitch are pulled toward gravity (0: reset at
   # once).
-  # Unit: s. Range: >= 0.
+  # Unit: s. Range: [0, 3600].
   relevel_time_constant_s: 0.5
 
   # After a stop, roll and pitch are left to the gyro this long before the pull toward gravity
@@ -246,14 +246,14 @@ attitude:
   # walks the attitude faster than more averaging helps (2.3 s for a STIM300-class unit, 1.4 s for
   # a phone-class one), and at this value, which bounds the lag behind a residual gyro bias's
   # drift. Values below relevel_time_constant_s leave that constant in force.
-  # Unit: s. Range: >= 0.
+  # Unit: s. Range: [0, 3600].
   relevel_max_time_constant_s: 10.0
 
   # During motion, time constant of the accelerometer low-pass in a gyro-stabilised frame that the
   # published tilt follows (0: off; position never uses it).
   # Aiding the tilt with the accelerometer during motion would leak the acceleration of the motion
   # into the tilt, which is why position never uses this low-pass.
-  # Unit: s. Range: >= 0.
+  # Unit: s. Range: [0, 3600].
   tilt_lowpass_time_constant_s: 5.0
 
   # During motion, the published tilt may move away from the gyro attitude as fast as the gyro's
@@ -334,22 +334,30 @@ service:
   # Unit: devices. Range: [1, 100000].
   max_devices: 64
 
+  # Memory one device's estimator may hold: its windows (stillness.window_s, bias.rest_window) are
+  # sized at start and checked against it, so that max_devices estimators fit the host.
+  # The default caps 1024 devices at 1 GiB; the default windows need about 0.3 MiB, the paper
+  # detector's (two 0.5 s steps of history at up to 4 kHz) about 0.75 MiB.
+  # Unit: MiB. Range: [0.01, 4096].
+  device_memory_mb: 1.0
+
   # A device silent this long is reported stale.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.01, 86400].
   stale_after_s: 2.0
 
   # A device silent this long is released and its estimator freed.
   # It must not be shorter than stale_after_s.
-  # Unit: s. Range: > 0, >= service.stale_after_s.
+  # Unit: s. Range: [0.01, 604800], >= service.stale_after_s.
   release_after_s: 30.0
 
-  # Poses published per second and device (0: a pose for every accepted sample).
+  # Poses published per second and device (0: a pose for every accepted sample; else at least
+  # 0.01).
   # A nonzero rate decimates the poses; the estimator still uses every sample.
-  # Unit: Hz. Range: >= 0.
+  # Unit: Hz. Range: [0, 4000].
   pose_rate_hz: 0.0
 
   # Period of the status topic.
-  # Unit: s. Range: > 0.
+  # Unit: s. Range: [0.01, 3600].
   status_period_s: 1.0
 
   # Least severe log messages written: error, warn, info or debug.

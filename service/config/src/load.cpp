@@ -11,6 +11,7 @@
 #include <string>
 
 #include "imupos/config/config.hpp"
+#include "imupos/core/estimator.hpp"
 #include "spec.hpp"
 #include "values.hpp"
 
@@ -67,6 +68,8 @@ class Loader {
         }
       }
       CheckCrossRules();
+      CheckMemoryBudget();
+      CheckPoseRate();
     } catch (const YAML::Exception& error) {
       AddSourceError(Position(error.mark) + "YAML syntax error: " + error.msg);
     } catch (const std::exception& error) {
@@ -146,6 +149,39 @@ class Loader {
       failed_.insert(key);
     }
   }
+
+  // The estimator's windows against the per-device memory budget, when their keys are valid.
+  void CheckMemoryBudget() {
+    static const char* const kSized[] = {"stillness.window_s",         "stillness.step_s",
+                                         "stillness.detector",         "bias.rest_window",
+                                         "integration.onset_margin_s", "service.device_memory_mb"};
+    for (const char* key : kSized) {
+      if (failed_.count(key) > 0) return;
+    }
+    const double mib =
+        static_cast<double>(core::EstimatorMemoryBytes(config_.estimator)) / (1024.0 * 1024.0);
+    if (mib <= config_.service.device_memory_mb) return;
+    char need[64];
+    std::snprintf(need, sizeof need, "%.3g MiB", mib);
+    errors_.push_back(
+        "stillness.window_s = " + config::FormatValue(config_, "stillness.window_s").value() +
+        ", bias.rest_window = " + config::FormatValue(config_, "bias.rest_window").value() +
+        ": one estimator would hold " + need + ", more than service.device_memory_mb (" +
+        config::FormatValue(config_, "service.device_memory_mb").value() + " MiB)");
+  }
+
+  // A pose period must fit the nanosecond clock: 0 (every sample) or at least 0.01 Hz.
+  void CheckPoseRate() {
+    const double hz = config_.service.pose_rate_hz;
+    if (failed_.count("service.pose_rate_hz") > 0 || hz == 0.0 || hz >= kMinPoseRateHz) return;
+    const auto written = written_.find("service.pose_rate_hz");
+    errors_.push_back("service.pose_rate_hz = " +
+                      (written != written_.end()
+                           ? written->second
+                           : config::FormatValue(config_, "service.pose_rate_hz").value()) +
+                      ": must be 0 or in [0.01, 4000] Hz");
+  }
+  static constexpr double kMinPoseRateHz = 0.01;
 
   // Rules between keys, checked only when both keys hold valid values.
   void CheckCrossRules() {

@@ -231,13 +231,15 @@ using core::StillnessConfig;
 std::vector<Entry> MakeEntries() {
   std::vector<Entry> entries = {
       // --- gate: which samples are accepted at all ---
-      Real("gate.accel_range_m_s2", kGate, &GateConfig::accel_range_m_s2, Above(0), "m/s^2",
+      Real("gate.accel_range_m_s2", kGate, &GateConfig::accel_range_m_s2, Between(10.0, 10000.0),
+           "m/s^2",
            "Largest accepted |component| of a specific-force sample; beyond it the sensor "
            "saturated or the value is corrupt."),
-      Real("gate.gyro_range_rad_s", kGate, &GateConfig::gyro_range_rad_s, Above(0), "rad/s",
+      Real("gate.gyro_range_rad_s", kGate, &GateConfig::gyro_range_rad_s, Between(0.1, 1000.0),
+           "rad/s",
            "Largest accepted |component| of an angular-rate sample; beyond it the sensor "
            "saturated or the value is corrupt."),
-      Real("gate.max_gap_s", kGate, &GateConfig::max_gap_s, Above(0), "s",
+      Real("gate.max_gap_s", kGate, &GateConfig::max_gap_s, Between(0.0001, 10.0), "s",
            "A time step longer than this is a gap that integration cannot bridge: the device is "
            "re-aligned at its next rest."),
 
@@ -253,10 +255,10 @@ std::vector<Entry> MakeEntries() {
            "m/s^2",
            "Paper detector: motion when the mean specific force of a step differs from that of "
            "the step before by more than this (the paper's nonmoving limit)."),
-      Real("stillness.step_s", kStillness, &StillnessConfig::step_s, Above(0), "s",
+      Real("stillness.step_s", kStillness, &StillnessConfig::step_s, Between(0.001, 10.0), "s",
            "Paper detector: length of the steps over which the specific force is averaged "
            "before two steps are compared."),
-      Real("stillness.window_s", kStillness, &StillnessConfig::window_s, Above(0), "s",
+      Real("stillness.window_s", kStillness, &StillnessConfig::window_s, Between(0.001, 10.0), "s",
            "Statistical detector: length of the sliding window over which the noise-normalised "
            "accelerometer and gyro energy is averaged."),
       Real("stillness.threshold", kStillness, &StillnessConfig::threshold, Above(0), "",
@@ -282,15 +284,16 @@ std::vector<Entry> MakeEntries() {
            Above(0), "rad/s",
            "Statistical detector, before the first rest is measured: largest angular rate that "
            "counts as rest."),
-      Real("stillness.min_still_s", kStillness, &StillnessConfig::min_still_s, AtLeast(0), "s",
+      Real("stillness.min_still_s", kStillness, &StillnessConfig::min_still_s, Between(0.0, 60.0),
+           "s",
            "After a motion, how long the test (either detector) must say rest before the "
            "device counts as still, so that brief pauses inside a move are not rests."),
       Real("stillness.fast_speed_m_s", kStillness, &StillnessConfig::fast_speed_m_s, Above(0),
            "m/s",
            "Estimated speed above which a claimed rest must hold for fast_min_still_s instead, "
            "since an accelerometer cannot tell constant velocity from rest."),
-      Real("stillness.fast_min_still_s", kStillness, &StillnessConfig::fast_min_still_s, AtLeast(0),
-           "s",
+      Real("stillness.fast_min_still_s", kStillness, &StillnessConfig::fast_min_still_s,
+           Between(0.0, 60.0), "s",
            "How long a rest claimed above fast_speed_m_s must hold before the device counts as "
            "still, so that the middle of a smooth move is not a stop."),
       Real("stillness.horizontal_accel_limit_m_s2", kStillness,
@@ -305,15 +308,16 @@ std::vector<Entry> MakeEntries() {
            "The statistical detector's horizontal limit grows by g sin(budget); a stop whose "
            "tilt is larger than the budget teaches no motion tilt drift."),
       Real("stillness.steady_force_still_s", kStillness, &StillnessConfig::steady_force_still_s,
-           Above(0), "s",
+           Between(0.001, 60.0), "s",
            "Statistical detector: during motion, a window test that says rest while the "
            "horizontal force stays constant this long is believed (a rest seen through a tilt "
            "error)."),
-      Real("stillness.t_stop_max_s", kStillness, &StillnessConfig::t_stop_max_s, Above(0), "s",
+      Real("stillness.t_stop_max_s", kStillness, &StillnessConfig::t_stop_max_s,
+           Between(0.001, 3600.0), "s",
            "Time still before a bias is taken (the paper's t_stopMax)."),
 
       // --- alignment: the first roll, pitch and |g| ---
-      Real("alignment.rest_s", kAlignment, &AlignmentConfig::rest_s, Above(0), "s",
+      Real("alignment.rest_s", kAlignment, &AlignmentConfig::rest_s, Between(0.01, 60.0), "s",
            "Rest needed before the first alignment, which takes roll, pitch and |g| from the "
            "mean specific force over it, and the sensor noise the stillness thresholds are "
            "scaled by. Short, so that a device moved soon after it starts (a headset put on, a "
@@ -336,7 +340,7 @@ std::vector<Entry> MakeEntries() {
 
       // --- attitude ---
       Real("attitude.relevel_time_constant_s", kAttitude, &AttitudeConfig::relevel_time_constant_s,
-           AtLeast(0), "s",
+           Between(0.0, 3600.0), "s",
            "While still, time constant with which roll and pitch are pulled toward gravity (0: "
            "reset at once)."),
       Real("attitude.relevel_hold_s", kAttitude, &AttitudeConfig::relevel_hold_s,
@@ -344,11 +348,11 @@ std::vector<Entry> MakeEntries() {
            "After a stop, roll and pitch are left to the gyro this long before the pull toward "
            "gravity starts."),
       Real("attitude.relevel_max_time_constant_s", kAttitude,
-           &AttitudeConfig::relevel_max_time_constant_s, AtLeast(0), "s",
+           &AttitudeConfig::relevel_max_time_constant_s, Between(0.0, 3600.0), "s",
            "As a rest ages, the pull toward gravity slows from relevel_time_constant_s, at most "
            "to this time constant."),
       Real("attitude.tilt_lowpass_time_constant_s", kAttitude,
-           &AttitudeConfig::tilt_lowpass_time_constant_s, AtLeast(0), "s",
+           &AttitudeConfig::tilt_lowpass_time_constant_s, Between(0.0, 3600.0), "s",
            "During motion, time constant of the accelerometer low-pass in a gyro-stabilised "
            "frame that the published tilt follows (0: off; position never uses it)."),
       Real("attitude.gyro_rate_error_fraction", kAttitude,
@@ -389,14 +393,22 @@ std::vector<Entry> MakeEntries() {
                  "loopback_udp (this host only: tests, benchmarks, a one-machine demo)."),
       Integer("service.max_devices", kService, &ServiceConfig::max_devices, Between(1, 100000),
               "devices", "Largest number of devices served at once, each with its own estimator."),
-      Real("service.stale_after_s", kService, &ServiceConfig::stale_after_s, Above(0), "s",
-           "A device silent this long is reported stale."),
-      Real("service.release_after_s", kService, &ServiceConfig::release_after_s, Above(0), "s",
+      Real("service.device_memory_mb", kService, &ServiceConfig::device_memory_mb,
+           Between(0.01, 4096.0), "MiB",
+           "Memory one device's estimator may hold: its windows (stillness.window_s, "
+           "bias.rest_window) are sized at start and checked against it, so that max_devices "
+           "estimators fit the host."),
+      Real("service.stale_after_s", kService, &ServiceConfig::stale_after_s, Between(0.01, 86400.0),
+           "s", "A device silent this long is reported stale."),
+      Real("service.release_after_s", kService, &ServiceConfig::release_after_s,
+           Between(0.01, 604800.0), "s",
            "A device silent this long is released and its estimator freed."),
-      Real("service.pose_rate_hz", kService, &ServiceConfig::pose_rate_hz, AtLeast(0), "Hz",
-           "Poses published per second and device (0: a pose for every accepted sample)."),
-      Real("service.status_period_s", kService, &ServiceConfig::status_period_s, Above(0), "s",
-           "Period of the status topic."),
+      Real("service.pose_rate_hz", kService, &ServiceConfig::pose_rate_hz, Between(0.0, 4000.0),
+           "Hz",
+           "Poses published per second and device (0: a pose for every accepted sample; else at "
+           "least 0.01)."),
+      Real("service.status_period_s", kService, &ServiceConfig::status_period_s,
+           Between(0.01, 3600.0), "s", "Period of the status topic."),
       Choice("service.log_level", kService, &ServiceConfig::log_level,
              Names({"error", "warn", "info", "debug"}),
              "Least severe log messages written: error, warn, info or debug."),

@@ -20,6 +20,7 @@
 #include "imupos/core/sample_gate.hpp"
 #include "imupos/core/strapdown.hpp"
 #include "imupos/core/velocity_dedrift.hpp"
+#include "imupos/core/window_statistic_detector.hpp"
 
 namespace imupos::core {
 namespace {
@@ -372,6 +373,20 @@ StepResult StateMachine::Step(const ImuSample& s) noexcept {
 }
 
 }  // namespace
+
+std::size_t EstimatorMemoryBytes(const EstimatorConfig& config) {
+  const double lag_s = config.stillness.detector == DetectorKind::kStatistical
+                           ? config.stillness.window_s
+                           : 2.0 * config.stillness.step_s;
+  std::size_t bytes = sizeof(StateMachine);
+  if (config.stillness.detector == DetectorKind::kStatistical) {
+    bytes += WindowStatisticDetector::MemoryBytes(config.stillness);
+  }
+  bytes += RestWindow::MemoryBytes(static_cast<std::size_t>(std::max(config.bias.rest_window, 1)));
+  bytes +=
+      Strapdown::MemoryBytes(Strapdown::HistoryCapacity(lag_s, config.integration.onset_margin_s));
+  return bytes;
+}
 
 class DeviceEstimator::Impl : public StateMachine {
  public:

@@ -27,7 +27,11 @@ GateDecision SampleGate::Check(const ImuSample& s) noexcept {
       d.verdict = SampleVerdict::kDuplicate;
       return d;
     }
-    d.dt_s = NsToS(s.t_ns - last_t_ns_);
+    // t_ns > last: the difference fits 64 unsigned bits even where it overflows int64 (a step
+    // from -9.2e9 s to +9.2e9 s), and is then a gap like any other.
+    const std::uint64_t step_ns =
+        static_cast<std::uint64_t>(s.t_ns) - static_cast<std::uint64_t>(last_t_ns_);
+    d.dt_s = static_cast<double>(step_ns) / kNsPerS;
     d.gap = d.dt_s > config_.max_gap_s;
   } else {
     d.first = true;

@@ -15,6 +15,10 @@ WindowStatisticDetector::WindowStatisticDetector(const StillnessConfig& config)
   Reset();
 }
 
+std::size_t WindowStatisticDetector::MemoryBytes(const StillnessConfig& config) {
+  return (static_cast<std::size_t>(std::ceil(config.window_s * kMaxRateHz)) + 2) * sizeof(Entry);
+}
+
 void WindowStatisticDetector::Reset() noexcept {
   window_.Clear();
   since_resum_ = 0;

@@ -7,6 +7,7 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <memory>
+#include <string>
 
 namespace imupos::runtime {
 namespace {
@@ -39,6 +40,28 @@ void SetLogLevel(LogLevel level) { g_level.store(static_cast<int>(level)); }
 LogLevel GetLogLevel() { return static_cast<LogLevel>(g_level.load()); }
 bool LogEnabled(LogLevel level) { return static_cast<int>(level) <= g_level.load(); }
 
+std::string EscapeControlCharacters(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      out += hex;
+    }
+  }
+  return out;
+}
+
 void Log(LogLevel level, const char* format, ...) {
   if (!LogEnabled(level)) return;
   char text[1024];
@@ -53,7 +76,7 @@ void Log(LogLevel level, const char* format, ...) {
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%S", &utc);
   std::fprintf(stderr, "%s.%03ldZ %-5s imupos-service: %s\n", stamp, now.tv_nsec / 1000000L,
-               ToString(level), text);
+               ToString(level), EscapeControlCharacters(text).c_str());
 }
 
 void RouteFastDdsLogToStderr(LogLevel level) {

@@ -84,6 +84,48 @@ TEST(ConfigLoad, RejectsWrongType) {
   EXPECT_EQ(ErrorsOf("stillness: 3\n"), Errors{"stillness = 3: must be a mapping of keys"});
 }
 
+TEST(ConfigLoad, WindowsBeyondTheDeviceMemoryBudgetAreRefusedNamingTheKeys) {
+  // bias.rest_window 1000000 once cost 73 MB per estimator, stillness.window_s 1000 584 MB, and
+  // 1e6 s aborted the service with bad_alloc on its first reading.
+  const Errors big_rest = ErrorsOf("bias:\n  rest_window: 1000000\n");
+  ASSERT_EQ(big_rest.size(), 1u);
+  EXPECT_NE(big_rest[0].find("bias.rest_window = 1000000"), std::string::npos) << big_rest[0];
+  EXPECT_NE(big_rest[0].find("more than service.device_memory_mb (1.0 MiB)"), std::string::npos)
+      << big_rest[0];
+  const Errors long_window = ErrorsOf("stillness:\n  window_s: 10\n");
+  ASSERT_EQ(long_window.size(), 1u);
+  EXPECT_NE(long_window[0].find("stillness.window_s = 10.0"), std::string::npos) << long_window[0];
+  EXPECT_EQ(ErrorsOf("stillness:\n  window_s: 1000000\n"),
+            Errors{"stillness.window_s = 1000000: must be in [0.001, 10] s"});
+  // With the budget raised the same windows load.
+  EXPECT_TRUE(LoadString("stillness:\n  window_s: 10\nservice:\n  device_memory_mb: 16\n").ok);
+  // The defaults and the paper detector's fit the default budget.
+  EXPECT_TRUE(LoadString("").ok);
+  EXPECT_TRUE(LoadString("stillness:\n  detector: paper\n").ok);
+}
+
+TEST(ConfigLoad, EveryDurationIsBoundedSoNoCastToNanosecondsOverflows) {
+  // 1e300 s was inside the ranges: the device was released and re-created 171 times in 8.5 s.
+  for (const char* key : {"stale_after_s", "release_after_s", "status_period_s"}) {
+    const Errors e = ErrorsOf(std::string("service:\n  ") + key + ": 1e300\n");
+    ASSERT_FALSE(e.empty()) << key;
+    EXPECT_NE(e[0].find(std::string("service.") + key + " = 1e300: must be in ["),
+              std::string::npos)
+        << e[0];
+  }
+  for (const KeySpec& spec : Spec()) {
+    if (spec.unit != "s") continue;
+    ASSERT_TRUE(spec.max.has_value()) << spec.key << " has no upper bound";
+    EXPECT_LE(spec.max->value, 1e6) << spec.key;  // int64 ns holds 9.2e9 s
+  }
+  EXPECT_EQ(ErrorsOf("service:\n  pose_rate_hz: 1e-300\n"),
+            Errors{"service.pose_rate_hz = 1e-300: must be 0 or in [0.01, 4000] Hz"});
+  EXPECT_TRUE(LoadString("service:\n  pose_rate_hz: 0\n").ok);
+  // A sensor range below |g| would reject every sample at rest, without a word.
+  EXPECT_EQ(ErrorsOf("gate:\n  accel_range_m_s2: 1e-300\n"),
+            Errors{"gate.accel_range_m_s2 = 1e-300: must be in [10, 10000] m/s^2"});
+}
+
 TEST(ConfigLoad, RejectsQuotedNumbersAndBooleans) {
   EXPECT_EQ(ErrorsOf("stillness:\n  threshold: \"3\"\n"),
             Errors{"stillness.threshold = \"3\": must be a number"});
@@ -113,11 +155,11 @@ TEST(ConfigLoad, AcceptsYamlNumberForms) {
 
 TEST(ConfigLoad, ReportsOutOfRangeAsKeyValueRuleAndUnit) {
   EXPECT_EQ(ErrorsOf("stillness:\n  t_stop_max_s: -1\n"),
-            Errors{"stillness.t_stop_max_s = -1: must be > 0 s"});
+            Errors{"stillness.t_stop_max_s = -1: must be in [0.001, 3600] s"});
   EXPECT_EQ(ErrorsOf("stillness:\n  t_stop_max_s: 0\n"),
-            Errors{"stillness.t_stop_max_s = 0: must be > 0 s"});
+            Errors{"stillness.t_stop_max_s = 0: must be in [0.001, 3600] s"});
   EXPECT_EQ(ErrorsOf("attitude:\n  relevel_time_constant_s: -0.5\n"),
-            Errors{"attitude.relevel_time_constant_s = -0.5: must be >= 0 s"});
+            Errors{"attitude.relevel_time_constant_s = -0.5: must be in [0, 3600] s"});
   EXPECT_EQ(ErrorsOf("bias:\n  rest_window: 0\n"),
             Errors{"bias.rest_window = 0: must be in [1, 1000000] samples"});
   EXPECT_EQ(ErrorsOf("bias:\n  rest_window: 99999999999999999999\n"),
@@ -139,7 +181,7 @@ TEST(ConfigLoad, ChecksReleaseIsNotBeforeStale) {
   EXPECT_TRUE(LoadString("service:\n  stale_after_s: 5\n  release_after_s: 5\n").ok);
   // When either key is already wrong, only that is reported.
   EXPECT_EQ(ErrorsOf("service:\n  stale_after_s: 40\n  release_after_s: -1\n"),
-            Errors{"service.release_after_s = -1: must be > 0 s"});
+            Errors{"service.release_after_s = -1: must be in [0.01, 604800] s"});
 }
 
 TEST(ConfigLoad, ListsEveryProblemAtOnce) {
@@ -156,12 +198,12 @@ TEST(ConfigLoad, ListsEveryProblemAtOnce) {
       "  release_after_s: 1\n"
       "extra: 1\n");
   EXPECT_FALSE(result.ok);
-  EXPECT_EQ(
-      result.errors,
-      (Errors{"stillness.t_stop_max_s = -1: must be > 0 s", "stillness.t_stop_maxx: unknown key",
-              "stillness.detector = fast: must be one of statistical | paper",
-              "bias.rest_window = abc: must be an integer", "extra: unknown key",
-              "service.release_after_s = 1: must be >= service.stale_after_s (2.0 s)"}));
+  EXPECT_EQ(result.errors,
+            (Errors{"stillness.t_stop_max_s = -1: must be in [0.001, 3600] s",
+                    "stillness.t_stop_maxx: unknown key",
+                    "stillness.detector = fast: must be one of statistical | paper",
+                    "bias.rest_window = abc: must be an integer", "extra: unknown key",
+                    "service.release_after_s = 1: must be >= service.stale_after_s (2.0 s)"}));
 }
 
 TEST(ConfigLoad, FailedLoadReturnsDefaults) {

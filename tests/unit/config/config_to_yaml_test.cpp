@@ -44,9 +44,10 @@ TEST(ConfigToYaml, RoundTripsAwkwardValuesExactly) {
   config.estimator.gate.accel_range_m_s2 = std::nextafter(160.0, 200.0);
   config.estimator.stillness.threshold = 1e300;
   config.estimator.stillness.a_dot_max_m_s2 = std::numeric_limits<double>::denorm_min();
-  config.estimator.stillness.step_s = 1e-5;
-  config.estimator.stillness.window_s = 9.999999999999999e14;
-  config.estimator.stillness.t_stop_max_s = 1e15;
+  config.estimator.stillness.step_s = 0.001 + 1e-18;
+  config.estimator.stillness.window_s = 9.999999999999998;
+  config.service.device_memory_mb = 4096.0;  // the 10 s window needs 6 MiB
+  config.estimator.stillness.t_stop_max_s = std::nextafter(3600.0, 0.0);
   config.service.pose_rate_hz = 0.0;
   config.service.qos_profile_file = "we\"ird\\ path: #x\n\ttab \x01 \xc3\xbc";
   config.service.domain_id = 232;
@@ -109,7 +110,7 @@ TEST(ConfigToYaml, CommentsEveryKeyWithUnitAndRange) {
     EXPECT_EQ(comment.rfind(spec.range.substr(0, spec.range.find(',')), 0), 0u);
   }
   EXPECT_NE(ToYaml(Config{}).find("  t_stop_max_s: 1.0  "), std::string::npos);
-  EXPECT_NE(ToYaml(Config{}).find("# > 0 s\n"), std::string::npos);
+  EXPECT_NE(ToYaml(Config{}).find("# [0.001, 3600] s\n"), std::string::npos);
   EXPECT_NE(ToYaml(Config{}).find("# [1, 1000000] samples\n"), std::string::npos);
 }
 

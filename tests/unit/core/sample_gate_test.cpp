@@ -59,6 +59,18 @@ TEST(SampleGate, RejectsDuplicatesAndTimeGoingBackwards) {
   EXPECT_EQ(gate.Check(At(1001)).verdict, SampleVerdict::kAccepted);
 }
 
+TEST(SampleGate, AStepAcrossTheWholeInt64RangeIsAGapNotAnOverflow) {
+  // -9.2e9 s to +9.2e9 s: t - last overflows int64 (undefined behaviour before).
+  SampleGate gate(GateConfig{});
+  const std::int64_t lo = std::numeric_limits<std::int64_t>::min() + 1;
+  const std::int64_t hi = std::numeric_limits<std::int64_t>::max();
+  EXPECT_TRUE(gate.Check(At(lo)).first);
+  const GateDecision d = gate.Check(At(hi));
+  EXPECT_EQ(d.verdict, SampleVerdict::kAccepted);
+  EXPECT_TRUE(d.gap);
+  EXPECT_NEAR(d.dt_s, 18446744073.709551614, 1.0);
+}
+
 TEST(SampleGate, FlagsGapsLongerThanTheLimitButAcceptsTheSample) {
   GateConfig c;
   c.max_gap_s = 0.05;

@@ -1,7 +1,7 @@
 # The service runtime's pure parts: the hand-over queue, the output policy and the per-device
 # bookkeeping (DeviceTracker, DeviceRegistry). No DDS traffic (label unit). Built when
 # IMUPOS_BUILD_DDS is on.
-add_executable(imupos_runtime_unit_tests
+add_executable(imupos_runtime_unit_tests log_test.cpp
   device_registry_test.cpp
   device_tracker_test.cpp
   sample_queue_test.cpp)

@@ -20,6 +20,8 @@ struct ServiceConfig {
   // loopback or loopback_udp (imupos::dds::kDdsProfile*), or one of the file's own.
   std::string dds_profile = "network";
   std::int32_t max_devices = 64;
+  // Memory one device's estimator may hold (MiB): caps 1024 devices at 1 GiB.
+  double device_memory_mb = 1.0;
   double stale_after_s = 2.0;      // a device silent this long is reported stale
   double release_after_s = 30.0;   // ... and this long is released (estimator freed)
   double pose_rate_hz = 0.0;       // 0: a pose for every accepted sample; else decimated

@@ -2,12 +2,17 @@
 // bit-identical output. Step() never throws and never allocates once constructed.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 
 #include "imupos/core/estimator_config.hpp"
 #include "imupos/core/types.hpp"
 
 namespace imupos::core {
+
+// The memory one estimator of this configuration holds (its rings and windows, sized at
+// construction; Step never allocates): what a per-device memory budget is checked against.
+std::size_t EstimatorMemoryBytes(const EstimatorConfig& config);
 
 class DeviceEstimator {
  public:

@@ -40,6 +40,10 @@ struct RestStats {
 class RestWindow {
  public:
   explicit RestWindow(std::size_t capacity);
+  // The memory of a window of this capacity (its samples and one channel's scratch).
+  static std::size_t MemoryBytes(std::size_t capacity) {
+    return capacity * (sizeof(ImuSample) + 2 * sizeof(double));
+  }
 
   void Push(const ImuSample& sample) noexcept { samples_.PushBack(sample); }
   void Clear() noexcept { samples_.Clear(); }

@@ -37,6 +37,8 @@ class Strapdown {
  public:
   // The history a detector lag of lag_s and a restart margin_s before it need at kMaxRateHz.
   static std::size_t HistoryCapacity(double lag_s, double margin_s);
+  // The memory of a history of this capacity.
+  static std::size_t MemoryBytes(std::size_t capacity) { return capacity * sizeof(Recorded); }
 
   explicit Strapdown(std::size_t history_capacity) : history_(history_capacity) {}
 

@@ -20,6 +20,8 @@ namespace imupos::core {
 class WindowStatisticDetector final : public RestDetector {
  public:
   explicit WindowStatisticDetector(const StillnessConfig& config);
+  // The memory of its window for this configuration.
+  static std::size_t MemoryBytes(const StillnessConfig& config);
 
   void Update(const ImuSample& sample) noexcept override;
   void Reset() noexcept override;

@@ -18,7 +18,12 @@ void SetLogLevel(LogLevel level);
 LogLevel GetLogLevel();
 bool LogEnabled(LogLevel level);
 
-// printf-style; a line longer than 1 KiB is cut.
+// The text with every control character (a newline, a carriage return, an escape sequence's
+// ESC...) written as \n, \r, \t or \xNN: whatever a device id or a file name holds, one message
+// stays one line and cannot forge another or recolour a terminal.
+std::string EscapeControlCharacters(const std::string& text);
+
+// printf-style, control characters escaped; a line longer than 1 KiB is cut.
 void Log(LogLevel level, const char* format, ...) __attribute__((format(printf, 2, 3)));
 
 // Routes Fast DDS's own log (warnings and errors) to stderr instead of stdout.
