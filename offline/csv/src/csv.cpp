@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -36,7 +38,8 @@ bool ParseDouble(const std::string& cell, double* value) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(begin, &end);
-  if (end == begin || *end != '\0') return false;
+  // The whole cell: "9.8\0garbage" stops strtod at the NUL, and is no number.
+  if (end != begin + cell.size()) return false;
   *value = v;  // strtod accepts nan/inf spellings; out-of-range values become +-inf
   return true;
 }
@@ -44,6 +47,65 @@ bool ParseDouble(const std::string& cell, double* value) {
 std::string Where(const std::string& path, std::size_t line) {
   return path + ":" + std::to_string(line) + ": ";
 }
+
+// A cell as a message quotes it: at most 40 characters, control characters escaped.
+std::string Quote(const std::string& cell) {
+  constexpr std::size_t kMax = 40;
+  std::string out;
+  for (std::size_t i = 0; i < cell.size() && i < kMax; ++i) {
+    const auto u = static_cast<unsigned char>(cell[i]);
+    if (u < 0x20 || u == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      out += hex;
+    } else {
+      out += cell[i];
+    }
+  }
+  if (cell.size() > kMax) out += "... (" + std::to_string(cell.size()) + " characters)";
+  return out;
+}
+
+// Lines ended by LF, CR LF or a lone CR (old Mac files), one at a time; ended() says whether
+// the last line read had a line end (a file cut mid-line has none).
+class LineReader {
+ public:
+  explicit LineReader(std::istream& in) : in_(in) {}
+  bool Next(std::string* line) {
+    if (pending_.empty() && !Fill()) return false;
+    const std::size_t cr = pending_.find('\r');
+    if (cr == std::string::npos) {
+      *line = pending_;
+      pending_.clear();
+      ended_ = pending_ended_;
+      return true;
+    }
+    *line = pending_.substr(0, cr);  // ended by a lone CR
+    pending_.erase(0, cr + 1);
+    ended_ = true;
+    return true;
+  }
+  bool ended() const { return ended_; }
+  bool bad() const { return in_.bad(); }
+
+ private:
+  bool Fill() {
+    if (!std::getline(in_, pending_)) return false;
+    pending_ended_ = !in_.eof();
+    // A trailing CR (CR LF, or a CR at the end of the file) ends the line like LF; kept when
+    // lone CRs split the text before it, so that Next ends its last piece with it.
+    if (!pending_.empty() && pending_.back() == '\r') {
+      pending_.pop_back();
+      pending_ended_ = true;
+      if (pending_.find('\r') != std::string::npos) pending_ += '\r';
+    }
+    return true;
+  }
+  std::istream& in_;
+  std::string pending_;
+  bool pending_ended_ = true;
+  bool ended_ = true;
+};
 
 // The pose columns of TRAJ.csv, every file's first twelve.
 const std::vector<std::string> kPoseColumnNames = {
@@ -68,15 +130,21 @@ std::optional<std::size_t> NumericCsv::Column(const std::string& name) const {
 
 bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& required_columns,
                     NumericCsv* out, std::string* error) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    *error = path + ": is a directory, not a CSV file";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
     *error = path + ": cannot open for reading";
     return false;
   }
   *out = NumericCsv{};
+  LineReader lines(in);
   std::string line;
   std::size_t line_no = 0;
-  while (std::getline(in, line)) {
+  while (lines.Next(&line)) {
     ++line_no;
     if (!Trim(line).empty()) break;
   }
@@ -84,6 +152,8 @@ bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& req
     *error = path + ": empty file (a header line is required)";
     return false;
   }
+  // A UTF-8 byte order mark before the first column name is no part of it.
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
   out->header = Split(line);
   std::string missing;
   for (const auto& col : required_columns) {
@@ -94,9 +164,16 @@ bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& req
     return false;
   }
   const std::size_t width = out->header.size();
-  while (std::getline(in, line)) {
+  std::vector<bool> required(width, false);
+  for (const auto& col : required_columns) required[*out->Column(col)] = true;
+  while (lines.Next(&line)) {
     ++line_no;
     if (Trim(line).empty()) continue;
+    if (!lines.ended()) {
+      *error = Where(path, line_no) +
+               "the last line has no line end: the file ends mid-line (cut short?)";
+      return false;
+    }
     const auto cells = Split(line);
     if (cells.size() < width) {
       *error = Where(path, line_no) + "expected " + std::to_string(width) + " cells, found " +
@@ -105,11 +182,15 @@ bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& req
     }
     std::vector<double> row(width);
     for (std::size_t i = 0; i < width; ++i) {
-      if (!ParseDouble(cells[i], &row[i])) {
-        *error = Where(path, line_no) + "column " + out->header[i] + ": '" + cells[i] +
-                 "' is not a number";
-        return false;
+      if (ParseDouble(cells[i], &row[i])) continue;
+      if (!required[i]) {
+        // Extra columns are ignored: one that is not numeric reads as NaN.
+        row[i] = std::numeric_limits<double>::quiet_NaN();
+        continue;
       }
+      *error = Where(path, line_no) + "column " + out->header[i] + ": '" + Quote(cells[i]) +
+               "' is not a number";
+      return false;
     }
     out->rows.push_back(std::move(row));
     out->line_numbers.push_back(line_no);

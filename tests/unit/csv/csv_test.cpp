@@ -49,6 +49,66 @@ TEST(ImuCsv, NamesTheLineAndProblemOfAMalformedFile) {
   EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
 }
 
+// Each of these was accepted silently or failed wrongly before (issue 16's replay probes).
+TEST(ImuCsv, ANulInACellIsNoNumberAndTheMessageNamesItsLine) {
+  const std::string text = std::string("t_s,ax,ay,az,gx,gy,gz\n0,0,0,9.8\0garbage,0,0,0\n", 46);
+  const std::string p = TempFile("nul.csv", text);
+  std::vector<core::ImuSample> s;
+  std::string err;
+  EXPECT_FALSE(ReadImuCsv(p, &s, &err));
+  EXPECT_NE(err.find("nul.csv:2: column az"), std::string::npos) << err;
+  EXPECT_NE(err.find("\\x00"), std::string::npos) << err;  // shown escaped
+}
+
+TEST(ImuCsv, ALastLineWithoutALineEndIsRefusedAsCut) {
+  const std::string p = TempFile("cut.csv", "t_s,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n0.01,0,0,9.");
+  std::vector<core::ImuSample> s;
+  std::string err;
+  EXPECT_FALSE(ReadImuCsv(p, &s, &err));
+  EXPECT_NE(err.find("cut.csv:3:"), std::string::npos) << err;
+  EXPECT_NE(err.find("no line end"), std::string::npos) << err;
+}
+
+TEST(ImuCsv, ANonNumericExtraColumnIsIgnoredAsTheReadmeSays) {
+  const std::string p =
+      TempFile("text_extra.csv", "t_s,ax,ay,az,gx,gy,gz,note\n0,0,0,9.8,0,0,0,standing\n");
+  std::vector<core::ImuSample> s;
+  std::string err;
+  ASSERT_TRUE(ReadImuCsv(p, &s, &err)) << err;
+  EXPECT_EQ(s.size(), 1u);
+}
+
+TEST(ImuCsv, AByteOrderMarkAndCrOrCrLfLineEndsAreRead) {
+  std::vector<core::ImuSample> s;
+  std::string err;
+  const std::string bom =
+      TempFile("bom.csv", "\xEF\xBB\xBFt_s,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n");
+  ASSERT_TRUE(ReadImuCsv(bom, &s, &err)) << err;
+  EXPECT_EQ(s.size(), 1u);
+  const std::string cr =
+      TempFile("cr.csv", "t_s,ax,ay,az,gx,gy,gz\r0,0,0,9.8,0,0,0\r0.01,0,0,9.8,0,0,0\r");
+  ASSERT_TRUE(ReadImuCsv(cr, &s, &err)) << err;
+  EXPECT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].t_ns, 10'000'000);
+  const std::string crlf =
+      TempFile("crlf.csv", "t_s,ax,ay,az,gx,gy,gz\r\n0,0,0,9.8,0,0,0\r\n0.01,1,0,9.8,0,0,0\r\n");
+  ASSERT_TRUE(ReadImuCsv(crlf, &s, &err)) << err;
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1].accel_m_s2.x(), 1.0);
+}
+
+TEST(ImuCsv, AHugeCellIsCutInTheMessageAndADirectoryIsNamedAsOne) {
+  std::vector<core::ImuSample> s;
+  std::string err;
+  const std::string p = TempFile(
+      "huge.csv", "t_s,ax,ay,az,gx,gy,gz\n0,0,0," + std::string(1 << 20, 'x') + ",0,0,0\n");
+  EXPECT_FALSE(ReadImuCsv(p, &s, &err));
+  EXPECT_LT(err.size(), 400u);
+  EXPECT_NE(err.find("(1048576 characters)"), std::string::npos) << err.substr(0, 200);
+  EXPECT_FALSE(ReadImuCsv(::testing::TempDir(), &s, &err));
+  EXPECT_NE(err.find("is a directory"), std::string::npos) << err;
+}
+
 TEST(ImuCsv, NonFiniteCellsArePassedOnForTheEstimatorToReject) {
   const std::string p = TempFile("nan.csv", "t_s,ax,ay,az,gx,gy,gz\n0,nan,0,9.8,0,0,inf\n");
   std::vector<core::ImuSample> s;
