@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
@@ -40,24 +41,42 @@ void SetLogLevel(LogLevel level) { g_level.store(static_cast<int>(level)); }
 LogLevel GetLogLevel() { return static_cast<LogLevel>(g_level.load()); }
 bool LogEnabled(LogLevel level) { return static_cast<int>(level) <= g_level.load(); }
 
+void EscapeControlCharacters(const char* text, char* out, std::size_t capacity) {
+  if (capacity == 0) return;
+  std::size_t n = 0;
+  for (const char* p = text; *p != '\0'; ++p) {
+    const auto u = static_cast<unsigned char>(*p);
+    char escaped[5] = {*p, '\0'};
+    if (u < 0x20 || u == 0x7f) {
+      if (*p == '\n') {
+        std::memcpy(escaped, "\\n", 3);
+      } else if (*p == '\r') {
+        std::memcpy(escaped, "\\r", 3);
+      } else if (*p == '\t') {
+        std::memcpy(escaped, "\\t", 3);
+      } else {
+        std::snprintf(escaped, sizeof escaped, "\\x%02x", u);
+      }
+    }
+    const std::size_t len = std::strlen(escaped);
+    if (n + len + 1 > capacity) break;
+    std::memcpy(out + n, escaped, len);
+    n += len;
+  }
+  out[n] = '\0';
+}
+
 std::string EscapeControlCharacters(const std::string& text) {
   std::string out;
-  out.reserve(text.size());
   for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7f) {
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else {
-      char hex[5];
-      std::snprintf(hex, sizeof hex, "\\x%02x", u);
-      out += hex;
+    const char one[2] = {c, '\0'};
+    char escaped[5];
+    if (c == '\0') {
+      out += "\\x00";
+      continue;
     }
+    EscapeControlCharacters(one, escaped, sizeof escaped);
+    out += escaped;
   }
   return out;
 }
@@ -75,8 +94,10 @@ void Log(LogLevel level, const char* format, ...) {
   gmtime_r(&now.tv_sec, &utc);
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%S", &utc);
+  char line[4 * sizeof(text)];
+  EscapeControlCharacters(text, line, sizeof line);
   std::fprintf(stderr, "%s.%03ldZ %-5s imupos-service: %s\n", stamp, now.tv_nsec / 1000000L,
-               ToString(level), EscapeControlCharacters(text).c_str());
+               ToString(level), line);
 }
 
 void RouteFastDdsLogToStderr(LogLevel level) {

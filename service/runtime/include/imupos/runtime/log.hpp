@@ -2,6 +2,7 @@
 // service.log_level. Thread-safe (one fprintf per line). Not for the per-sample path.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -22,6 +23,9 @@ bool LogEnabled(LogLevel level);
 // ESC...) written as \n, \r, \t or \xNN: whatever a device id or a file name holds, one message
 // stays one line and cannot forge another or recolour a terminal.
 std::string EscapeControlCharacters(const std::string& text);
+// The same into out[0..capacity) (NUL-terminated, cut to fit), without allocating: Log runs on
+// the worker, which allocates nothing per sample.
+void EscapeControlCharacters(const char* text, char* out, std::size_t capacity);
 
 // printf-style, control characters escaped; a line longer than 1 KiB is cut.
 void Log(LogLevel level, const char* format, ...) __attribute__((format(printf, 2, 3)));
