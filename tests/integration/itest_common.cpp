@@ -146,6 +146,7 @@ Expected ComputeExpected(const std::string& device_id, const std::vector<Reading
     for (std::size_t i = 0; i < core::kSampleVerdictCount; ++i) into->rejected[i] += c.rejected[i];
     into->gaps += c.gaps;
     into->realignments += c.realignments;
+    into->motions_lost += c.motions_lost;
   };
   for (std::size_t i = 0; i < readings.size(); ++i) {
     for (std::size_t r : reset_before) {
@@ -156,6 +157,11 @@ Expected ComputeExpected(const std::string& device_id, const std::vector<Reading
       }
     }
     const Reading& reading = readings[i];
+    // As the service does: readings left out of the sequence abandon a motion (it cannot be
+    // integrated over the hole).
+    if (i > 0 && reading.seq > readings[i - 1].seq + 1) {
+      estimator.NoteLostReadings(reading.seq - readings[i - 1].seq - 1);
+    }
     const core::StepResult result = estimator.Step(reading.sample);
     const runtime::OutputDecision d = policy.Decide(result, reading.sample.t_ns);
     if (d.pose) {

@@ -49,6 +49,13 @@ class StateMachine {
 
   void Reset() noexcept;
   StepResult Step(const ImuSample& s) noexcept;
+  void NoteLostReadings(std::uint64_t count) noexcept {
+    if (count == 0 || state_ != MotionState::kMoving) return;
+    ++counters_.motions_lost;
+    ForgetMotion();
+    still_info_.state = state_;
+    pose_.valid = false;
+  }
 
   const EstimatorConfig& config() const noexcept { return config_; }
   const PoseEstimate& pose() const noexcept { return pose_; }
@@ -401,6 +408,9 @@ DeviceEstimator& DeviceEstimator::operator=(DeviceEstimator&&) noexcept = defaul
 
 StepResult DeviceEstimator::Step(const ImuSample& sample) noexcept { return impl_->Step(sample); }
 void DeviceEstimator::Reset() noexcept { impl_->Reset(); }
+void DeviceEstimator::NoteLostReadings(std::uint64_t count) noexcept {
+  impl_->NoteLostReadings(count);
+}
 const PoseEstimate& DeviceEstimator::pose() const noexcept { return impl_->pose(); }
 const BiasEstimate& DeviceEstimator::bias() const noexcept { return impl_->estimates().bias(); }
 const StillnessInfo& DeviceEstimator::stillness() const noexcept { return impl_->stillness(); }

@@ -172,6 +172,7 @@ void ToMsg(const DeviceStatus& status, msg::DeviceStatus* out) {
   out->rejected_duplicate(Rejected(c, core::SampleVerdict::kDuplicate));
   out->time_gaps(c.gaps);
   out->realignments(c.realignments);
+  out->motions_lost(c.motions_lost);
   out->seq_gaps(status.stream.seq_gaps);
   out->seq_missing(status.stream.seq_missing);
   out->seq_out_of_order(status.stream.seq_out_of_order);
@@ -195,6 +196,7 @@ DeviceStatus FromMsg(const msg::DeviceStatus& status) {
   Rejected(c, core::SampleVerdict::kDuplicate) = status.rejected_duplicate();
   c.gaps = status.time_gaps();
   c.realignments = status.realignments();
+  c.motions_lost = status.motions_lost();
   out.stream.seq_gaps = status.seq_gaps();
   out.stream.seq_missing = status.seq_missing();
   out.stream.seq_out_of_order = status.seq_out_of_order();

@@ -33,17 +33,22 @@ void DeviceTracker::TakeOver(std::int64_t t_ns, ArrivalVerdict* verdict) noexcep
 }
 
 void DeviceTracker::Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcept {
+  // Sequence numbers compared modulo 2^64 (serial-number arithmetic): a step forward by less
+  // than 2^63 is ahead, so a counter that wraps from 2^64 - 1 to 0 goes on without a false gap
+  // or every later reading counted out of order.
+  const std::uint64_t ahead = seq - last_seq_;
+  const bool forward = !have_seq_ || (ahead != 0 && ahead < (std::uint64_t{1} << 63));
   if (have_seq_) {
-    if (seq > last_seq_ + 1) {
+    if (forward && ahead > 1) {
       ++counters_.seq_gaps;
-      verdict->missing = seq - last_seq_ - 1;
+      verdict->missing = ahead - 1;
       counters_.seq_missing += verdict->missing;
-    } else if (seq <= last_seq_) {
+    } else if (!forward) {
       ++counters_.seq_out_of_order;
       verdict->out_of_order = true;
     }
   }
-  if (!have_seq_ || seq > last_seq_) {
+  if (forward) {
     last_seq_ = seq;
     have_seq_ = true;
   }

@@ -32,6 +32,7 @@ void Accumulate(const core::SampleCounters& from, core::SampleCounters* into) {
   for (std::size_t i = 0; i < core::kSampleVerdictCount; ++i) into->rejected[i] += from.rejected[i];
   into->gaps += from.gaps;
   into->realignments += from.realignments;
+  into->motions_lost += from.motions_lost;
 }
 
 DeviceRegistryConfig RegistryConfigOf(const config::ServiceConfig& service) {
@@ -161,6 +162,7 @@ void Worker::Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry
     Log(LogLevel::kWarn, "device %s: new writer (publisher restarted?): sequence restarts", id);
   }
   if (verdict.missing > 0) {
+    slot.estimator.NoteLostReadings(verdict.missing);
     Log(LogLevel::kDebug, "device %s: %llu samples missing before seq %llu", id,
         static_cast<unsigned long long>(verdict.missing),
         static_cast<unsigned long long>(entry.seq));

@@ -86,6 +86,38 @@ TEST(Estimator, RecoversAOneMetreMoveBetweenRests) {
   EXPECT_EQ(r.still.back().transitions, 2u);
 }
 
+TEST(Estimator, ReadingsLostInAMotionMakeThePoseInvalidUntilTheNextRest) {
+  // A device that lost 2418 readings in small holes once reported x = 29.8 m with valid true.
+  DeviceEstimator e;
+  const auto samples =
+      test::RestMoveRest(400, 4, 2.5, 4, Eigen::Vector3d(1.0, 0.0, 0.0), test::MemsNoise(7));
+  bool lost_noted = false, invalid_in_motion = false, valid_at_end = false;
+  for (const ImuSample& s : samples) {
+    const double t = NsToS(s.t_ns);
+    if (!lost_noted && t > 5.0) {
+      ASSERT_TRUE(e.pose().valid);
+      ASSERT_FALSE(e.pose().still);
+      e.NoteLostReadings(12);
+      lost_noted = true;
+      EXPECT_FALSE(e.pose().valid);
+      EXPECT_EQ(e.counters().motions_lost, 1u);
+      continue;
+    }
+    e.Step(s);
+    if (lost_noted && t > 5.0 && t < 6.2) invalid_in_motion = invalid_in_motion || !e.pose().valid;
+    valid_at_end = e.pose().valid;
+  }
+  EXPECT_TRUE(invalid_in_motion);
+  EXPECT_TRUE(valid_at_end);  // re-aligned at the final rest
+  EXPECT_EQ(e.counters().realignments, 1u);
+  // At rest a lost reading costs nothing but itself.
+  DeviceEstimator still;
+  Replay(still, test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise()));
+  still.NoteLostReadings(5);
+  EXPECT_TRUE(still.pose().valid);
+  EXPECT_EQ(still.counters().motions_lost, 0u);
+}
+
 TEST(Estimator, APauseShorterThanTStopMaxPublishesItsOwnGravityAsAnEstimate) {
   // 4 s rest, 2.5 s move, then a 0.9 s pause: too short for the medians (t_stop_max 1 s), long
   // enough for the rest comparison (0.5 s). The reference force in use must be published.

@@ -180,6 +180,7 @@ DeviceStatus MakeDeviceStatus(const std::string& id, std::uint64_t base) {
   Rejected(d.samples, core::SampleVerdict::kDuplicate) = base + 6;
   d.samples.gaps = base + 7;
   d.samples.realignments = base + 8;
+  d.samples.motions_lost = base + 15;
   d.stream.seq_gaps = base + 9;
   d.stream.seq_missing = base + 10;
   d.stream.seq_out_of_order = base + 11;
@@ -199,6 +200,7 @@ void ExpectSame(const DeviceStatus& r, const DeviceStatus& d) {
   EXPECT_EQ(r.samples.rejected, d.samples.rejected);
   EXPECT_EQ(r.samples.gaps, d.samples.gaps);
   EXPECT_EQ(r.samples.realignments, d.samples.realignments);
+  EXPECT_EQ(r.samples.motions_lost, d.samples.motions_lost);
   EXPECT_EQ(r.stream.seq_gaps, d.stream.seq_gaps);
   EXPECT_EQ(r.stream.seq_missing, d.stream.seq_missing);
   EXPECT_EQ(r.stream.seq_out_of_order, d.stream.seq_out_of_order);

@@ -40,6 +40,24 @@ TEST(DeviceTracker, ConsecutiveReadingsOfOneWriterCountNothing) {
   EXPECT_EQ(tracker.last_t_ns(), 8 * kMs + 99 * 5 * kMs);
 }
 
+TEST(DeviceTracker, ASequenceCounterThatWrapsGoesOnWithoutAFalseGap) {
+  // The counter wrapping at 2^64 once counted 4651 readings missing that were never lost.
+  DeviceTracker tracker;
+  const std::uint64_t top = ~std::uint64_t{0};
+  tracker.OnReading(Writer(1), top - 2, 0, 0);
+  tracker.OnReading(Writer(1), top - 1, 5 * kMs, 5 * kMs);
+  tracker.OnReading(Writer(1), top, 10 * kMs, 10 * kMs);
+  const ArrivalVerdict wrapped = tracker.OnReading(Writer(1), 0, 15 * kMs, 15 * kMs);
+  EXPECT_EQ(wrapped.missing, 0u);
+  EXPECT_FALSE(wrapped.out_of_order);
+  const ArrivalVerdict after = tracker.OnReading(Writer(1), 3, 20 * kMs, 20 * kMs);
+  EXPECT_EQ(after.missing, 2u);  // 1 and 2 lost after the wrap
+  EXPECT_FALSE(tracker.OnReading(Writer(1), top, 25 * kMs, 25 * kMs).missing > 0);
+  const StreamCounters& c = tracker.counters();
+  EXPECT_EQ(c.seq_missing, 2u);
+  EXPECT_EQ(c.seq_out_of_order, 1u);  // top again: behind 3
+}
+
 TEST(DeviceTracker, GapsCountEventsAndTheReadingsTheySkipped) {
   DeviceTracker tracker;
   Feed(&tracker, Writer(1), 0, 9, 0);

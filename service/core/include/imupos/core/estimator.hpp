@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include "imupos/core/estimator_config.hpp"
@@ -25,6 +26,12 @@ class DeviceEstimator {
 
   // Takes one sample: rejects it with a reason or updates the estimate.
   StepResult Step(const ImuSample& sample) noexcept;
+
+  // count readings of this device were lost before the next one (its transport's sequence
+  // skipped). During motion a hole cannot be integrated over: the motion is abandoned, the pose
+  // is not valid until the next rest re-aligns (heading and position kept), and it is counted
+  // (counters().motions_lost). At rest nothing is lost but the samples.
+  void NoteLostReadings(std::uint64_t count) noexcept;
 
   // Forgets everything (state and counters): the device starts over.
   void Reset() noexcept;

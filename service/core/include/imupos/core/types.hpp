@@ -36,6 +36,7 @@ struct SampleCounters {
   std::array<std::uint64_t, kSampleVerdictCount> rejected{};
   std::uint64_t gaps = 0;          // accepted samples that followed a gap longer than the limit
   std::uint64_t realignments = 0;  // alignments after the first (after a gap)
+  std::uint64_t motions_lost = 0;  // motions abandoned for readings lost in them
   std::uint64_t rejected_total() const;
 };
 
