@@ -110,22 +110,20 @@ def summary(onsets, incl, foot, loop):
     for h, a, b in zip(HORIZONS, mi, mp):
         out[f"broad_pooled_ratio_{h}s"] = ratio(b, a)
         out[f"broad_pooled_imupos_{h}s"] = a
-    worst, worst_at = INF, "-"
+    worst, worst_at, worse_trials = INF, "-", 0
     for t in trials:
         tp = paired(onsets, [t])
         if not tp:
             continue
         ti, tq = medians(tp, 0), medians(tp, 1)
-        for h in range(1, len(HORIZONS)):
-            r = ratio(tq[h], ti[h])
-            if r < worst:
-                worst, worst_at = r, f"{t}@{HORIZONS[h]}s"
+        ratios = [ratio(tq[h], ti[h]) for h in range(1, len(HORIZONS))]
+        worse_trials += any(r < 1 / 1.5 for r in ratios)
+        r = min(ratios)
+        if r < worst:
+            worst, worst_at = r, f"{t}@{HORIZONS[1 + ratios.index(r)]}s"
     out["broad_worst_trial_ratio"] = worst
     out["broad_worst_trial"] = worst_at
-    out["broad_trials_worse_than_1.5x"] = sum(
-        1 for t in trials if paired(onsets, [t]) and any(
-            ratio(medians(paired(onsets, [t]), 1)[h], medians(paired(onsets, [t]), 0)[h]) < 1 / 1.5
-            for h in range(1, len(HORIZONS))))
+    out["broad_trials_worse_than_1.5x"] = worse_trials
     inc = [v["imupos"] for v in incl.values() if "imupos" in v]
     out["broad_incl_rmse_mean_deg"] = sum(inc) / len(inc) if inc else math.nan
     walks = sorted(foot)

@@ -140,18 +140,10 @@ Expected ComputeExpected(const std::string& device_id, const std::vector<Reading
   runtime::OutputPolicy policy(
       runtime::MakeOutputPolicyConfig(config.service.pose_rate_hz, config.service.status_period_s));
   core::SampleCounters base;
-  auto add = [](const core::SampleCounters& c, core::SampleCounters* into) {
-    into->received += c.received;
-    into->accepted += c.accepted;
-    for (std::size_t i = 0; i < core::kSampleVerdictCount; ++i) into->rejected[i] += c.rejected[i];
-    into->gaps += c.gaps;
-    into->realignments += c.realignments;
-    into->motions_lost += c.motions_lost;
-  };
   for (std::size_t i = 0; i < readings.size(); ++i) {
     for (std::size_t r : reset_before) {
       if (r == i) {
-        add(estimator.counters(), &base);
+        base += estimator.counters();
         estimator.Reset();
         policy.Reset();
       }
@@ -183,7 +175,7 @@ Expected ComputeExpected(const std::string& device_id, const std::vector<Reading
       out.stillness.push_back(m);
     }
   }
-  add(estimator.counters(), &base);
+  base += estimator.counters();
   out.counters = base;
   return out;
 }

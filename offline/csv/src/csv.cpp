@@ -72,38 +72,37 @@ class LineReader {
  public:
   explicit LineReader(std::istream& in) : in_(in) {}
   bool Next(std::string* line) {
-    if (pending_.empty() && !Fill()) return false;
-    const std::size_t cr = pending_.find('\r');
-    if (cr == std::string::npos) {
-      *line = pending_;
-      pending_.clear();
-      ended_ = pending_ended_;
-      return true;
-    }
-    *line = pending_.substr(0, cr);  // ended by a lone CR
-    pending_.erase(0, cr + 1);
-    ended_ = true;
+    if (piece_ >= pieces_.size() && !Fill()) return false;
+    *line = std::move(pieces_[piece_]);
+    ++piece_;
+    // Every piece but the last was ended by a lone CR.
+    ended_ = piece_ < pieces_.size() || last_ended_;
     return true;
   }
   bool ended() const { return ended_; }
-  bool bad() const { return in_.bad(); }
 
  private:
   bool Fill() {
-    if (!std::getline(in_, pending_)) return false;
-    pending_ended_ = !in_.eof();
-    // A trailing CR (CR LF, or a CR at the end of the file) ends the line like LF; kept when
-    // lone CRs split the text before it, so that Next ends its last piece with it.
-    if (!pending_.empty() && pending_.back() == '\r') {
-      pending_.pop_back();
-      pending_ended_ = true;
-      if (pending_.find('\r') != std::string::npos) pending_ += '\r';
+    std::string text;
+    if (!std::getline(in_, text)) return false;
+    last_ended_ = !in_.eof();                    // getline stopped at an LF
+    if (!text.empty() && text.back() == '\r') {  // CR LF, or a CR at the very end
+      text.pop_back();
+      last_ended_ = true;
     }
+    pieces_.clear();
+    piece_ = 0;
+    std::size_t begin = 0;
+    for (std::size_t cr; (cr = text.find('\r', begin)) != std::string::npos; begin = cr + 1) {
+      pieces_.push_back(text.substr(begin, cr - begin));
+    }
+    pieces_.push_back(text.substr(begin));
     return true;
   }
   std::istream& in_;
-  std::string pending_;
-  bool pending_ended_ = true;
+  std::vector<std::string> pieces_;
+  std::size_t piece_ = 0;
+  bool last_ended_ = true;
   bool ended_ = true;
 };
 

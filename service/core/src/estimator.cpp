@@ -71,7 +71,6 @@ class StateMachine {
     std::int64_t rest_start_ns = 0;           // first sample of this rest
     std::int64_t motion_start_ns = 0;         // where this motion's integration restarted
     std::int64_t last_zupt_ns = 0;            // the last zero-velocity update
-    std::int64_t last_levelled_ns = 0;        // the attitude was last levelled (or aligned)
   };
 
   // Forgets the motion and the rest (after a gap, and on Reset): unaligned again.
@@ -190,8 +189,7 @@ void StateMachine::StepStill(const ImuSample& s, double dt_s, bool rest_claimed)
   if (!levelling_.Relevels(still_s)) {
     levelling_.Unlevelled(s.gyro_rad_s - estimates_.bias().gyro_body_rad_s, dt_s);
   } else {
-    times_.last_levelled_ns = s.t_ns;
-    levelling_.Levelled();
+    levelling_.Levelled(s.t_ns);
     strapdown_.SetAttitude(
         levelling_.Relevel(strapdown_.attitude(), detector_->mean_accel(), dt_s, still_s));
   }
@@ -243,8 +241,7 @@ void StateMachine::Align(const RestStats& st, std::int64_t t_ns) noexcept {
   strapdown_.Align(st.accel_mean, first);
   ever_aligned_ = true;
   estimates_.TakeAlignment(st, strapdown_.attitude());
-  times_.last_levelled_ns = t_ns;
-  levelling_.Levelled();
+  levelling_.Levelled(t_ns);
   EnterRest(t_ns, st.first_t_ns, true);
   result_.aligned_now = true;
 }
@@ -296,8 +293,7 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
   // The tilt the motion left is measured once the rest's mean is good (CompareRest). It grew
   // since the attitude was last levelled: a rest too short to re-level (a pause, a false stop)
   // stopped the velocity but not the tilt drift.
-  levelling_.EnterRest(strapdown_.attitude(),
-                       NsToS(std::max(stop_ns, times_.last_levelled_ns) - times_.last_levelled_ns));
+  levelling_.EnterRest(strapdown_.attitude(), levelling_.UnlevelledS(stop_ns));
   EnterRest(t_ns, t_ns, false);
   ++still_info_.transitions;
   result_.state_changed = true;
@@ -382,9 +378,7 @@ StepResult StateMachine::Step(const ImuSample& s) noexcept {
 }  // namespace
 
 std::size_t EstimatorMemoryBytes(const EstimatorConfig& config) {
-  const double lag_s = config.stillness.detector == DetectorKind::kStatistical
-                           ? config.stillness.window_s
-                           : 2.0 * config.stillness.step_s;
+  const double lag_s = MakeRestDetector(config.stillness)->lag_s();  // the detector's own
   std::size_t bytes = sizeof(StateMachine);
   if (config.stillness.detector == DetectorKind::kStatistical) {
     bytes += WindowStatisticDetector::MemoryBytes(config.stillness);

@@ -13,6 +13,7 @@ void Levelling::Reset() noexcept {
   drift_rate_nav_.setZero();
   implausible_drifts_ = 0;
   tilt_budget_rad_ = 0.0;
+  levelled_at_ns_ = 0;
 }
 
 void Levelling::ForgetRest() noexcept {

@@ -51,6 +51,16 @@ const char* ToString(DetectorKind kind) {
   return "unknown";
 }
 
+SampleCounters& SampleCounters::operator+=(const SampleCounters& other) {
+  received += other.received;
+  accepted += other.accepted;
+  for (std::size_t i = 0; i < kSampleVerdictCount; ++i) rejected[i] += other.rejected[i];
+  gaps += other.gaps;
+  realignments += other.realignments;
+  motions_lost += other.motions_lost;
+  return *this;
+}
+
 std::uint64_t SampleCounters::rejected_total() const {
   std::uint64_t n = 0;
   for (auto r : rejected) n += r;

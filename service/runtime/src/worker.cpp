@@ -26,15 +26,6 @@ constexpr std::chrono::milliseconds kHousekeepingPeriod{50};
 // Entries the worker moves out of the queue per lock.
 constexpr std::size_t kPopBatch = 256;
 
-void Accumulate(const core::SampleCounters& from, core::SampleCounters* into) {
-  into->received += from.received;
-  into->accepted += from.accepted;
-  for (std::size_t i = 0; i < core::kSampleVerdictCount; ++i) into->rejected[i] += from.rejected[i];
-  into->gaps += from.gaps;
-  into->realignments += from.realignments;
-  into->motions_lost += from.motions_lost;
-}
-
 DeviceRegistryConfig RegistryConfigOf(const config::ServiceConfig& service) {
   DeviceRegistryConfig registry;
   registry.max_devices = static_cast<std::size_t>(service.max_devices);
@@ -58,7 +49,7 @@ struct Worker::Slot {
   // Over every estimator the device had (resets included).
   core::SampleCounters counters() const {
     core::SampleCounters total = base_counters;
-    Accumulate(estimator.counters(), &total);
+    total += estimator.counters();
     return total;
   }
 
@@ -154,7 +145,7 @@ void Worker::Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry
   const char* id = entry.device.c_str();
   if (verdict.back_from_stale) Log(LogLevel::kInfo, "device %s: samples again", id);
   if (verdict.reset) {
-    Accumulate(slot.estimator.counters(), &slot.base_counters);
+    slot.base_counters += slot.estimator.counters();
     slot.estimator.Reset();
     slot.policy.Reset();
     Log(LogLevel::kWarn, "device %s: new writer with its clock restarted: estimator reset", id);

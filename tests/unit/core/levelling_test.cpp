@@ -117,8 +117,10 @@ TEST(Levelling, TheTiltBudgetGrowsWithTimeAndRateAndStartsOverWhenLevelled) {
   EXPECT_NEAR(l.tilt_budget_rad(), 0.002, 1e-9);
   Moved(l, 1.0, 2.0);
   EXPECT_NEAR(l.tilt_budget_rad(), 0.002 + 0.002 + 0.005 * 2.0, 1e-9);
-  l.Levelled();
+  l.Levelled(0);
   EXPECT_EQ(l.tilt_budget_rad(), 0.0);
+  EXPECT_DOUBLE_EQ(l.UnlevelledS(2'500'000'000), 2.5);
+  EXPECT_EQ(l.UnlevelledS(-1), 0.0);
 }
 
 TEST(Levelling, ATiltTheGyroCannotHaveDriftedIsRefusedAndDropsWhatWasLearned) {
@@ -127,7 +129,7 @@ TEST(Levelling, ATiltTheGyroCannotHaveDriftedIsRefusedAndDropsWhatWasLearned) {
   l.EnterRest(TiltedAboutX(0.01), 2.0);
   ASSERT_TRUE(l.LearnTiltDrift(kUp));
   ASSERT_NE(l.drift_rate_nav_rad_s(), Eigen::Vector3d::Zero());
-  l.Levelled();
+  l.Levelled(0);
   // A stop after a second of slow motion (budget 2.5 mrad) shows 80 mrad: a false stop, or a
   // force that was no rest. Not a drift: nothing learned, the learned drift dropped, counted.
   Moved(l, 1.0, 0.1);

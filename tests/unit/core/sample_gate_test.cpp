@@ -15,6 +15,25 @@ ImuSample At(std::int64_t t_ns) {
   return s;
 }
 
+TEST(SampleCounters, AddingSumsEveryCount) {
+  SampleCounters a, b;
+  a.received = 3;
+  a.rejected[static_cast<std::size_t>(SampleVerdict::kDuplicate)] = 1;
+  b.received = 4;
+  b.accepted = 2;
+  b.gaps = 1;
+  b.realignments = 1;
+  b.motions_lost = 5;
+  b.rejected[static_cast<std::size_t>(SampleVerdict::kDuplicate)] = 2;
+  a += b;
+  EXPECT_EQ(a.received, 7u);
+  EXPECT_EQ(a.accepted, 2u);
+  EXPECT_EQ(a.gaps, 1u);
+  EXPECT_EQ(a.realignments, 1u);
+  EXPECT_EQ(a.motions_lost, 5u);
+  EXPECT_EQ(a.rejected_total(), 3u);
+}
+
 TEST(SampleGate, AcceptsIncreasingTimesAndReportsDt) {
   SampleGate gate(GateConfig{});
   EXPECT_TRUE(gate.Check(At(0)).first);

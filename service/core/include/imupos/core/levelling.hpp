@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
+#include "imupos/core/conventions.hpp"
 #include "imupos/core/estimator_config.hpp"
 
 namespace imupos::core {
@@ -51,8 +52,16 @@ class Levelling {
                              const Eigen::Vector3d& f_body_m_s2, double dt_s,
                              double rest_age_s) const noexcept;
 
-  // The attitude was levelled (aligned, or re-levelled at rest): the tilt budget starts over.
-  void Levelled() noexcept { tilt_budget_rad_ = 0.0; }
+  // The attitude was levelled at t_ns (aligned, or re-levelled at rest): the tilt budget and the
+  // unlevelled time start over.
+  void Levelled(std::int64_t t_ns) noexcept {
+    levelled_at_ns_ = t_ns;
+    tilt_budget_rad_ = 0.0;
+  }
+  // Seconds from the last levelling to t_ns (0 when t_ns is not after it).
+  double UnlevelledS(std::int64_t t_ns) const noexcept {
+    return t_ns > levelled_at_ns_ ? NsToS(t_ns - levelled_at_ns_) : 0.0;
+  }
   // dt_s more of gyro-only attitude at the body rate w_body: the tilt budget grows.
   void Unlevelled(const Eigen::Vector3d& w_body_rad_s, double dt_s) noexcept {
     tilt_budget_rad_ +=
@@ -83,8 +92,9 @@ class Levelling {
  private:
   AttitudeConfig config_;
   double drift_allowance_rad_s_;
-  double tilt_budget_rad_ = 0.0;  // the most tilt the gyro may have drifted since levelled
-  double rest_budget_rad_ = 0.0;  // the budget at this rest's stop
+  std::int64_t levelled_at_ns_ = 0;  // the attitude was last levelled
+  double tilt_budget_rad_ = 0.0;     // the most tilt the gyro may have drifted since levelled
+  double rest_budget_rad_ = 0.0;     // the budget at this rest's stop
   double slowest_s_ = 0.0;
   Eigen::Quaterniond q_rest_entry_ = Eigen::Quaterniond::Identity();  // attitude at the stop
   double last_motion_s_ = 0.0;  // unlevelled time before this rest

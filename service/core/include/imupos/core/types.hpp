@@ -38,6 +38,8 @@ struct SampleCounters {
   std::uint64_t realignments = 0;  // alignments after the first (after a gap)
   std::uint64_t motions_lost = 0;  // motions abandoned for readings lost in them
   std::uint64_t rejected_total() const;
+  // Adds another's counts (an estimator restarted, or several devices summed).
+  SampleCounters& operator+=(const SampleCounters& other);
 };
 
 enum class MotionState : std::uint8_t {
