@@ -2,7 +2,8 @@
 # imupos-headset, 4 devices on imupos/imu_batch at 4x real time (16 k readings/s): all sent
 # and acknowledged, and imupos-listen (started after the service, all devices) sees each device
 # with its bias accepted and its last pose (the end of the stream, at rest, about 1 m forward);
-# the listener exits on --until-idle. At this rate the listener may miss poses on the way (the
+# the listener exits on --until-idle (10 s: under a parallel build the service's input stalled
+# for 2 s once, and a 2 s idle ended the listener before the last poses). At this rate the listener may miss poses on the way (the
 # pose writer keeps the last 64 per device and never blocks); the last ones always arrive.
 source "$(dirname "$0")/common.sh"
 domain="$(pick_domain "$1")"
@@ -12,7 +13,7 @@ mkdir -p "$work"
 "${service_cmd[@]}" --config "$IMUPOS_SOURCE_DIR/config/imupos.yaml" --domain "$domain" \
   >"$work/service.log" 2>&1 &
 test_pids+=($!)
-"${listen_cmd[@]}" --domain "$domain" --until-idle 2 --duration 60 --svg "$work/all.svg" \
+"${listen_cmd[@]}" --domain "$domain" --until-idle 10 --duration 120 --svg "$work/all.svg" \
   >"$work/listen.out" 2>"$work/listen.log" &
 listen_pid=$!
 test_pids+=($listen_pid)
