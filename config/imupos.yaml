@@ -221,6 +221,16 @@ bias:
   # Range: > 0.
   max_spread_ratio: 3.0
 
+  # A rest whose gyro centre differs from the bias in use by more than this (beyond both
+  # estimates' standard errors) is a slow rotation, not a bias change, and is not taken for the
+  # gyro bias.
+  # A gyro's bias moves by its instability and with temperature, far below 0.01 rad/s (0.57 deg/s)
+  # between two rests of one session; a foot rolling through its stance or a hand turning slowly
+  # shows a gyro mean of 0.05-0.15 rad/s, which taken as bias would turn the attitude by as much
+  # for the rest of the motion. The rejection is published on the bias topic (accepted false).
+  # Unit: rad/s. Range: [0, 10].
+  max_gyro_change_rad_s: 0.01
+
 # -------------------------------------------------------------------------------------------------
 # Attitude: the gyro is integrated as a quaternion; at rests roll and pitch are pulled back to
 # gravity. Yaw is never corrected (no magnetometer).

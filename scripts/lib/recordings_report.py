@@ -133,6 +133,9 @@ def summary(onsets, incl, foot, loop):
     out["pyshoe_never_aligned"] = sum(1 for e in errs if math.isinf(e))
     late = [w for w in walks if foot[w]["imupos"]["aligned"] > 2.0 or math.isnan(foot[w]["imupos"]["aligned"])]
     out["pyshoe_aligned_after_2s"] = len(late)
+    out["pyshoe_walks_worse_than_plain"] = sum(
+        1 for w in walks if "imupos" in foot[w] and "plain" in foot[w]
+        and not foot[w]["imupos"]["err"] <= foot[w]["plain"]["err"])
     for name, v in loop.items():
         if "imupos" in v:
             out[f"{name}_loop_m"], out[f"{name}_loop_horizontal_m"] = v["imupos"]

@@ -337,6 +337,11 @@ std::vector<Entry> MakeEntries() {
       Real("bias.max_spread_ratio", kBias, &BiasConfig::max_spread_ratio, Above(0), "",
            "A rest whose robust spread exceeds this multiple of the first-rest noise is not "
            "trusted for a bias."),
+      Real("bias.max_gyro_change_rad_s", kBias, &BiasConfig::max_gyro_change_rad_s,
+           Between(0.0, 10.0), "rad/s",
+           "A rest whose gyro centre differs from the bias in use by more than this (beyond both "
+           "estimates' standard errors) is a slow rotation, not a bias change, and is not taken "
+           "for the gyro bias."),
 
       // --- attitude ---
       Real("attitude.relevel_time_constant_s", kAttitude, &AttitudeConfig::relevel_time_constant_s,

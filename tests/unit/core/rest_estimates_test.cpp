@@ -103,6 +103,44 @@ TEST(RestEstimates, ANoisyGyroIsRejectedWithItsOwnReason) {
   EXPECT_STREQ(e.bias().reject_reason, "gyro spread above bias.max_spread_ratio x rest noise");
 }
 
+TEST(RestEstimates, AGyroCentreFarFromTheBiasInUseIsARotationNotABias) {
+  // A foot rolling through a stance: quiet enough for the spread check, but the gyro mean is a
+  // turn of 0.05 rad/s, five times bias.max_gyro_change_rad_s from the bias in use.
+  RestEstimates e = Aligned();
+  e.ClearWindow();
+  const Eigen::Vector3d turning = kGyroBias + Eigen::Vector3d(0.0, 0.05, 0.0);
+  AddRest(&e, 400 * kStepNs, 400, Eigen::Vector3d(0.01, 0, kG), turning, 0.02, 0.003, 5);
+  e.TakeBias(800 * kStepNs, kLevel);
+  EXPECT_FALSE(e.bias().accepted);
+  EXPECT_STREQ(e.bias().reject_reason, "gyro centre beyond bias.max_gyro_change_rad_s of the bias");
+  EXPECT_LT(std::strlen(e.bias().reject_reason), 64u);  // the IDL's string<63>
+  EXPECT_LT((e.bias().gyro_body_rad_s - kGyroBias).norm(), 5e-4);
+  // The same rest's force still gives the rest gravity: only the gyro centre is in doubt.
+  RestStats st;
+  ASSERT_TRUE(e.Stats(800 * kStepNs, &st));
+  e.TakeRestGravity(st);
+  EXPECT_TRUE(e.bias().accepted);
+}
+
+TEST(RestEstimates, ABiasThatMovedWithinTheLimitIsTaken) {
+  RestEstimates e = Aligned();
+  e.ClearWindow();
+  const Eigen::Vector3d moved = kGyroBias + Eigen::Vector3d(0.006, 0.0, 0.0);  // below 0.01
+  AddRest(&e, 400 * kStepNs, 400, Eigen::Vector3d(0.01, 0, kG), moved, 0.02, 0.003, 6);
+  e.TakeBias(800 * kStepNs, kLevel);
+  EXPECT_TRUE(e.bias().accepted);
+  EXPECT_LT((e.bias().gyro_body_rad_s - moved).norm(), 5e-4);
+  // And with the check off (a limit of infinity is not a key value; 10 rad/s is the top).
+  BiasConfig loose;
+  loose.max_gyro_change_rad_s = 10.0;
+  RestEstimates f = Aligned(loose);
+  f.ClearWindow();
+  AddRest(&f, 400 * kStepNs, 400, Eigen::Vector3d(0.01, 0, kG),
+          kGyroBias + Eigen::Vector3d(0.0, 0.05, 0.0), 0.02, 0.003, 5);
+  f.TakeBias(800 * kStepNs, kLevel);
+  EXPECT_TRUE(f.bias().accepted);
+}
+
 TEST(RestEstimates, TheRefreshComesAtTStopMaxThenAsTheWindowDoubles) {
   BiasConfig c;
   c.rest_window = 1000;

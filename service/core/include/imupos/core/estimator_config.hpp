@@ -97,6 +97,10 @@ struct BiasConfig {
   std::int32_t rest_window = 4096;
   // A rest whose robust spread exceeds this multiple of the first-rest noise is not trusted.
   double max_spread_ratio = 3.0;
+  // A gyro bias moves slowly (bias instability, temperature): a rest whose gyro centre is
+  // further than this from the bias in use, beyond both estimates' standard errors, is a
+  // rotation seen as a rest (a foot rolling in its stance, a slow turn) and not taken.
+  double max_gyro_change_rad_s = 0.01;
 };
 
 struct AttitudeConfig {
