@@ -115,6 +115,14 @@ stillness:
   # Range: > 0.
   gyro_mean_sigmas: 6.0
 
+  # Statistical detector: the threshold is at least this fraction of the statistic's peak over
+  # the last stride (2 s, decaying), so that a running foot's stance, as far above a walking one's
+  # as its swing is, still counts; 0: the fixed threshold only.
+  # For foot-mounted sensors (config/profiles/foot_mounted.yaml); a hand or head has no stride
+  # whose peak says how hard the next stop will be, so the default keeps the fixed threshold.
+  # Range: [0, 1].
+  gait_threshold_fraction: 0.0
+
   # Statistical detector: smallest accelerometer noise sigma used, so that a quantised or very quiet
   # sensor does not give a zero sigma.
   # Unit: m/s^2. Range: > 0.

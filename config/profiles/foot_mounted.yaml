@@ -12,13 +12,16 @@
 # protect hand moves (a smooth move's middle is not a stop) are relaxed because a foot's swing
 # is never smooth enough to pass the statistic.
 #
-# Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.05 m with this
-# profile, against 7 m with the default one. It was set from physical reasoning and checked on
-# that one recording only; treat the threshold as a starting point for your own shoe and gait.
+# Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.05 m horizontally
+# with this profile, against 7 m with the default one; the 12 PyShoe walks (walking, running,
+# crawling, stairs) have a median mean 2-D error of 0.13 m. It was set from physical reasoning and
+# checked on all of those recordings; treat the threshold as a starting point for your own shoe
+# and gait.
 stillness:
   window_s: 0.04                     # 40 ms: fits inside a stance phase
   threshold: 3000                    # stance-level motion, in units of the first-rest noise
   gyro_mean_sigmas: 200              # the foot rolls during stance; the statistic carries the gyro
+  gait_threshold_fraction: 0.01      # a running stance is far above a walking one, as its swing is
   min_still_s: 0.04
   fast_min_still_s: 0.04
   horizontal_accel_limit_m_s2: 1.5

@@ -172,6 +172,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   foot.stillness.window_s = 0.04;
   foot.stillness.threshold = 3000;
   foot.stillness.gyro_mean_sigmas = 200;
+  foot.stillness.gait_threshold_fraction = 0.01;
   foot.stillness.min_still_s = 0.04;
   foot.stillness.fast_min_still_s = 0.04;
   foot.stillness.horizontal_accel_limit_m_s2 = 1.5;
@@ -195,9 +196,9 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   const Eigen::Vector3d closure = last / n_last - first / n_first;
   RecordProperty("loop_closure_m", std::to_string(closure.norm()));
   RecordProperty("horizontal_closure_m", std::to_string(closure.head<2>().norm()));
-  // Horizontal: measured 0.058 m (x-io's own offline result is 0.082 m in 3-D).
-  EXPECT_LT(closure.head<2>().norm(), 0.075);
-  // 3-D: measured 0.32 m, the vertical from a tilt ramp in every swing that the tilt-budget
+  // Horizontal: measured 0.049 m (x-io's own offline result is 0.082 m in 3-D).
+  EXPECT_LT(closure.head<2>().norm(), 0.06);
+  // 3-D: measured 0.37 m, the vertical from a tilt ramp in every swing that the tilt-budget
   // guard now refuses to learn as a drift (0.049 m before it, when the same learning drove
   // other walks to tens of metres): open in docs/accuracy.md.
   EXPECT_LT(closure.norm(), 0.4);

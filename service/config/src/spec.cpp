@@ -268,6 +268,11 @@ std::vector<Entry> MakeEntries() {
            "",
            "Statistical detector: the window's mean angular rate must also stay within this "
            "many standard errors of the gyro bias, so that a slow steady turn is not rest."),
+      Real("stillness.gait_threshold_fraction", kStillness,
+           &StillnessConfig::gait_threshold_fraction, Between(0.0, 1.0), "",
+           "Statistical detector: the threshold is at least this fraction of the statistic's "
+           "peak over the last stride (2 s, decaying), so that a running foot's stance, as far "
+           "above a walking one's as its swing is, still counts; 0: the fixed threshold only."),
       Real("stillness.accel_noise_floor_m_s2", kStillness, &StillnessConfig::accel_noise_floor_m_s2,
            Above(0), "m/s^2",
            "Statistical detector: smallest accelerometer noise sigma used, so that a quantised "

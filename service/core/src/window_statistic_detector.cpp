@@ -7,7 +7,10 @@
 namespace imupos::core {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-}
+// A stride at walking pace lasts 1-1.4 s, running 0.6-0.8 s: the peak over the last 2 s (the
+// maxima of 8 blocks of 0.25 s and the current one) holds one or two strides.
+constexpr std::int64_t kPeakBlockNs = 250'000'000;
+}  // namespace
 
 WindowStatisticDetector::WindowStatisticDetector(const StillnessConfig& config)
     : config_(config),
@@ -28,6 +31,30 @@ void WindowStatisticDetector::Reset() noexcept {
   still_ = false;
   statistic_ = kInf;
   threshold_ = calibrated() ? config_.threshold : 1.0;
+  block_peaks_.fill(0.0);
+  have_block_ = false;
+}
+
+double WindowStatisticDetector::StridePeak(std::int64_t t_ns) noexcept {
+  const std::int64_t slots = static_cast<std::int64_t>(block_peaks_.size());
+  // Block numbers from 0 whatever the sign of the time (the gate lets no time go backwards).
+  const auto slot = [slots](std::int64_t b) {
+    return static_cast<std::size_t>(((b % slots) + slots) % slots);
+  };
+  const std::int64_t block = t_ns / kPeakBlockNs;
+  if (block != block_) {
+    // Clear the slots of the blocks passed since the last sample (all of them after a long gap).
+    if (!have_block_ || block - block_ >= slots || block < block_) {
+      block_peaks_.fill(0.0);
+    } else {
+      for (std::int64_t b = block_ + 1; b <= block; ++b) block_peaks_[slot(b)] = 0.0;
+    }
+    block_ = block;
+    have_block_ = true;
+  }
+  double& current = block_peaks_[slot(block)];
+  current = std::max(current, statistic_);
+  return *std::max_element(block_peaks_.begin(), block_peaks_.end());
 }
 
 void WindowStatisticDetector::UseNoise(double accel_sigma_m_s2, double gyro_sigma_rad_s,
@@ -88,7 +115,7 @@ void WindowStatisticDetector::Update(const ImuSample& s) noexcept {
     return;
   }
   if (calibrated()) {
-    JudgeCalibrated(n);
+    JudgeCalibrated(n, s.t_ns);
   } else {
     JudgeBootstrap(n);
   }
@@ -107,7 +134,7 @@ void WindowStatisticDetector::JudgeBootstrap(double n) noexcept {
   still_ = statistic_ <= 1.0;
 }
 
-void WindowStatisticDetector::JudgeCalibrated(double n) noexcept {
+void WindowStatisticDetector::JudgeCalibrated(double n, std::int64_t t_ns) noexcept {
   const Eigen::Vector3d mean_w = sum_w_ / n;
   // sum |a_k - g * u|^2 with u the window's mean direction = sum|a|^2 - 2 g |sum a| + n g^2
   const double accel_resid =
@@ -117,8 +144,13 @@ void WindowStatisticDetector::JudgeCalibrated(double n) noexcept {
   statistic_ =
       (accel_resid / (sigma_a_ * sigma_a_) + gyro_resid / (sigma_w_ * sigma_w_)) / (6.0 * n);
   threshold_ = config_.threshold;
-  const double gyro_mean_limit =
-      config_.gyro_mean_sigmas * std::max(sigma_w_ / std::sqrt(n), sigma_w_mean_);
+  if (config_.gait_threshold_fraction > 0.0) {
+    threshold_ = std::max(threshold_, config_.gait_threshold_fraction * StridePeak(t_ns));
+  }
+  // The mean-rate limit on the same scale: the statistic is quadratic in the rate.
+  const double gyro_mean_limit = std::sqrt(threshold_ / config_.threshold) *
+                                 config_.gyro_mean_sigmas *
+                                 std::max(sigma_w_ / std::sqrt(n), sigma_w_mean_);
   still_ = statistic_ <= threshold_ && (mean_w - gyro_bias_).norm() <= gyro_mean_limit;
 }
 

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include "analytic.hpp"
 #include "imupos/core/rest_detector.hpp"
@@ -68,6 +71,94 @@ TEST(StatisticalDetector, AMoveIsNotRest) {
   // The middle of a 1 m / 2 s minimum-jerk move has accelerations far above the noise except
   // right at its zero crossing (t = 3 s), which the window spans.
   EXPECT_LT(StillShare(d, samples, 2.1, 3.9), 0.05);
+}
+
+// A running foot at 400 Hz: strides of a 0.55 s swing (20 m/s^2 and 8 rad/s oscillations) and
+// a 0.15 s stance whose vibration is `stance_sigmas` times the rest noise, then `rest_s` of rest.
+// The detector's verdicts in the middle 0.1 s of each stance are counted in *stance_still.
+std::vector<ImuSample> RunningStrides(const test::Noise& noise, int strides, double stance_sigmas,
+                                      double rest_s) {
+  std::mt19937 rng(noise.seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<ImuSample> out;
+  const double dt = 1.0 / 400.0;
+  double t = 0.0;
+  auto push = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& w, double sigmas) {
+    ImuSample s;
+    s.t_ns = static_cast<std::int64_t>(t * kNsPerS);
+    s.accel_m_s2 =
+        a + sigmas * noise.accel_sigma_m_s2 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    s.gyro_rad_s = noise.gyro_bias_rad_s + w +
+                   sigmas * noise.gyro_sigma_rad_s * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    out.push_back(s);
+    t += dt;
+  };
+  const Eigen::Vector3d g(0, 0, kG);
+  for (int k = 0; k < strides; ++k) {
+    for (double u = 0; u < 0.55; u += dt) {
+      const double ph = 2.0 * test::kPi * u / 0.55;
+      push(g + Eigen::Vector3d(20.0 * std::sin(ph), 0, 10.0 * std::sin(2 * ph)),
+           Eigen::Vector3d(0, 8.0 * std::sin(ph), 0), 1.0);
+    }
+    for (double u = 0; u < 0.15; u += dt) push(g, Eigen::Vector3d::Zero(), stance_sigmas);
+  }
+  for (double u = 0; u < rest_s; u += dt) push(g, Eigen::Vector3d::Zero(), 1.0);
+  return out;
+}
+
+// Share of the stance middles (0.03-0.12 s into each stance) the detector calls still.
+double StanceStillShare(RestDetector& d, const std::vector<ImuSample>& samples, int strides) {
+  std::size_t n = 0, still = 0;
+  for (const auto& s : samples) {
+    d.Update(s);
+    const double t = NsToS(s.t_ns);
+    const double in_stride = std::fmod(t, 0.7);
+    if (t < strides * 0.7 && in_stride >= 0.58 && in_stride <= 0.67) {
+      ++n;
+      still += d.still() ? 1 : 0;
+    }
+  }
+  return n ? static_cast<double>(still) / static_cast<double>(n) : 0.0;
+}
+
+TEST(StatisticalDetector, ARunningStanceCountsOnTheGaitsScaleNotTheRestNoises) {
+  const test::Noise noise = test::MemsNoise();
+  const auto samples = RunningStrides(noise, 8, 6.0, 5.0);  // stance statistic about 36
+  StillnessConfig fixed;
+  fixed.window_s = 0.04;
+  fixed.threshold = 10.0;
+  WindowStatisticDetector d_fixed(fixed);
+  Calibrate(noise, &d_fixed);
+  EXPECT_LT(StanceStillShare(d_fixed, samples, 8), 0.01);
+
+  StillnessConfig gait = fixed;
+  gait.gait_threshold_fraction = 0.015;
+  WindowStatisticDetector d_gait(gait);
+  Calibrate(noise, &d_gait);
+  EXPECT_GT(StanceStillShare(d_gait, samples, 8), 0.9);
+  // After 5 s of rest the stride's peak has decayed: the fixed threshold is back.
+  EXPECT_NEAR(d_gait.threshold(), fixed.threshold, 1e-9);
+}
+
+TEST(StatisticalDetector, TheGaitsScaleNeverCallsTheSwingStill) {
+  const test::Noise noise = test::MemsNoise();
+  StillnessConfig gait;
+  gait.window_s = 0.04;
+  gait.threshold = 10.0;
+  gait.gait_threshold_fraction = 0.015;
+  WindowStatisticDetector d(gait);
+  Calibrate(noise, &d);
+  std::size_t swing = 0, swing_still = 0;
+  for (const auto& s : RunningStrides(noise, 8, 6.0, 0.0)) {
+    d.Update(s);
+    const double in_stride = std::fmod(NsToS(s.t_ns), 0.7);
+    if (in_stride > 0.05 && in_stride < 0.5) {
+      ++swing;
+      swing_still += d.still() ? 1 : 0;
+    }
+  }
+  ASSERT_GT(swing, 1000u);
+  EXPECT_EQ(swing_still, 0u);
 }
 
 TEST(PaperDetector, UsesStepMeansAgainstTheNonmovingLimit) {

@@ -48,6 +48,10 @@ struct StillnessConfig {
   // The gyro mean over the window must also stay within this many standard errors of the bias:
   // a slow steady turn has small per-sample energy but a mean the window sees clearly.
   double gyro_mean_sigmas = 6.0;
+  // Gait-adaptive threshold: at least this fraction of the statistic's recent peak (a decaying
+  // maximum over about a stride, kGaitPeakMemoryS). A running foot's swing peaks hundreds of
+  // times above a walking one's, and so does its stance; 0 keeps the fixed threshold.
+  double gait_threshold_fraction = 0.0;
   // Noise floors: a quantised or very quiet sensor must not give a zero sigma.
   double accel_noise_floor_m_s2 = 2e-3;
   double gyro_noise_floor_rad_s = 2e-4;

@@ -4,10 +4,13 @@
 // averaged (rest gives about 1), compared with `threshold`; and the gyro window mean must stay
 // within gyro_mean_sigmas standard errors of the bias, which catches slow steady turns whose
 // per-sample energy is small. sigma_a, sigma_w, g and b_g come from the first rest (SetNoise,
-// SetGyroBias); before it, absolute bootstrap limits apply.
+// SetGyroBias); before it, absolute bootstrap limits apply. With gait_threshold_fraction the
+// threshold rises to that fraction of the statistic's peak over the last 2 s (about a stride):
+// the stance of a running foot is as far above a walking one's as its swing is.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -43,7 +46,7 @@ class WindowStatisticDetector final : public RestDetector {
                 double gyro_window_mean_sigma_rad_s) noexcept override;
   void Resum() noexcept;
   void JudgeBootstrap(double n) noexcept;
-  void JudgeCalibrated(double n) noexcept;
+  void JudgeCalibrated(double n, std::int64_t t_ns) noexcept;
 
   StillnessConfig config_;
   // The window's samples and running sums over them.
@@ -54,6 +57,12 @@ class WindowStatisticDetector final : public RestDetector {
 
   double sigma_a_ = 0.0, sigma_w_ = 0.0, gravity_ = 0.0, sigma_w_mean_ = 0.0;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
+  // The statistic's peak over the last stride (gait_threshold_fraction), updated with this
+  // sample's statistic: the maxima of the last 0.25 s blocks, a ring indexed by block number.
+  double StridePeak(std::int64_t t_ns) noexcept;
+  std::array<double, 9> block_peaks_{};
+  std::int64_t block_ = 0;   // the block of the last sample
+  bool have_block_ = false;  // a sample since Reset
 };
 
 }  // namespace imupos::core
