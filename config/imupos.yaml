@@ -71,8 +71,12 @@ gate:
 #   MEMS accelerometer is 0.01-0.07 m/s^2, 7 to 50 times the limit, so nearly every sample
 #   difference exceeds it. Over steps of n samples the noise of the difference is
 #   sigma * sqrt(2 / n): with sigma = 0.02 m/s^2 and n = 200 (0.5 s at 400 Hz) that is
-#   0.002 m/s^2, still above the limit. The paper detector therefore needs a quiet (tactical-grade)
-#   sensor or long steps; it is kept to compare with the paper.
+#   0.002 m/s^2, still above the limit. BROAD's sensor (0.054 m/s^2 at 286 Hz) would need steps of
+#   about 240 s to resolve 1.5e-3 m/s^2. So by default (raise_a_dot_max_to_noise) the limit in use
+#   is the larger of a_dot_max_m_s2 and the 99th percentile of the step difference's noise
+#   (3.4 sigma sqrt(2 / n), sigma measured at the first rest), the stillness topic's `threshold`
+#   shows it with `threshold_raised` true, and the service logs a warning naming the key, the
+#   configured value and the noise; docs/estimator.md gives the accuracy of both detectors.
 #
 # The window test alone cannot see a smooth sustained acceleration: the specific force only turns,
 # as it would under a tilt. The gyro says whether the body turned, so the statistical detector
@@ -98,6 +102,13 @@ stillness:
   # are compared.
   # Unit: s. Range: [0.001, 10].
   step_s: 0.5
+
+  # Paper detector: when a_dot_max_m_s2 is below the noise of a step difference on this sensor
+  # (the 99th percentile, measured at the first rest), use that noise level instead and say so on
+  # the stillness topic; false uses the limit as configured.
+  # With false and a MEMS sensor the device never finds a rest, so it never aligns.
+  # Range: true | false.
+  raise_a_dot_max_to_noise: true
 
   # Statistical detector: length of the sliding window over which the noise-normalised accelerometer
   # and gyro energy is averaged.

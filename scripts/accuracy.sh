@@ -150,6 +150,18 @@ if [ -d "$data" ] && BUILD_DIR="$build_dir" IMUPOS_SHARED_DATA_DIR="$data" \
           --svg-prefix "$plots/xio_short_walk_foot" >/dev/null || true ;;
     esac
   done
+  # The paper's detector on BROAD beside the default: its a_dot_max raised to the sensor's noise
+  # (stillness.raise_a_dot_max_to_noise), at its default step and at half of it.
+  paper_rows=""
+  for step in 0.5 0.25; do
+    printf 'stillness:\n  detector: paper\n  step_s: %s\n' "$step" >"$work/paper_$step.yaml"
+    BUILD_DIR="$build_dir" IMUPOS_SHARED_DATA_DIR="$data" "$root/scripts/recordings.sh" \
+      "$work/rec_paper_$step" --config "$work/paper_$step.yaml" >>"$work/rec.log" 2>&1
+    paper_rows+="$(grep -F '| **all trials** |' "$work/rec_paper_$step/report.md" |
+      sed "s/^| \*\*all trials\*\* |/| paper, step_s $step s |/")"$'\n'
+  done
+  default_row="$(grep -F '| **all trials** |' "$work/rec/report.md" |
+    sed 's/^| \*\*all trials\*\* |/| statistical (default) |/')"
 elif [ -d "$data" ]; then
   echo "accuracy: scripts/recordings.sh failed:" >&2
   cat "$work/rec.log" >&2
@@ -283,6 +295,18 @@ paper_still() {
       b="$(basename "$f" _trajectory.svg)"
       echo "- $b (imupos): [trajectory](accuracy/${b}_trajectory.svg), [stillness](accuracy/${b}_stillness.svg)"
     done
+    echo
+    echo "### BROAD with the paper's detector (\`stillness.detector: paper\`)"
+    echo
+    echo "All onsets pooled, imupos / plain (plain ÷ imupos). The paper's a_dot_max of 1.5e-3 m/s²"
+    echo "is below the noise of a step difference on BROAD's sensor (0.054 m/s² per sample at 286 Hz"
+    echo "would need steps of about 240 s), so the limit in use is raised to that noise"
+    echo "(\`stillness.raise_a_dot_max_to_noise\`, the default): 0.024 m/s² at 0.5 s steps."
+    echo
+    echo "| detector | onsets | 0.5 s | 1 s | 2 s | 3 s | 5 s |"
+    echo "|---|---|---|---|---|---|---|"
+    echo "$default_row"
+    printf '%s' "$paper_rows"
     echo
     /usr/bin/python3 "$root/scripts/lib/recordings_report.py" "$work/rec/results.tsv" --targets
   else

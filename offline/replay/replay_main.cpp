@@ -178,6 +178,15 @@ int Run(const Args& args) {
   std::vector<Period> rests;
   if (!WriteTrajectory(args.output, estimated, &rests)) return kExitFile;
   PrintSummary(args.input, samples, estimator.counters(), rests, estimated.elapsed_s);
+  const core::StillnessInfo& still = estimator.stillness();
+  if (still.threshold_raised) {
+    std::fprintf(stderr,
+                 "  warning: stillness.a_dot_max_m_s2 = %g m/s^2 is below the noise of this "
+                 "sensor's step difference at stillness.step_s %g s; the paper detector used "
+                 "%.3g m/s^2 (stillness.raise_a_dot_max_to_noise)\n",
+                 cfg.estimator.stillness.a_dot_max_m_s2, cfg.estimator.stillness.step_s,
+                 still.threshold);
+  }
   return cli::kExitOk;
 }
 

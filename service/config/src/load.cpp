@@ -163,8 +163,12 @@ class Loader {
     if (mib <= config_.service.device_memory_mb) return;
     char need[64];
     std::snprintf(need, sizeof need, "%.3g MiB", mib);
+    // The window that sizes the history is the chosen detector's.
+    const char* detector_key = config_.estimator.stillness.detector == core::DetectorKind::kPaper
+                                   ? "stillness.step_s"
+                                   : "stillness.window_s";
     errors_.push_back(
-        "stillness.window_s = " + config::FormatValue(config_, "stillness.window_s").value() +
+        std::string(detector_key) + " = " + config::FormatValue(config_, detector_key).value() +
         ", bias.rest_window = " + config::FormatValue(config_, "bias.rest_window").value() +
         ": one estimator would hold " + need + ", more than service.device_memory_mb (" +
         config::FormatValue(config_, "service.device_memory_mb").value() + " MiB)");

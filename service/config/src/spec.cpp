@@ -258,6 +258,11 @@ std::vector<Entry> MakeEntries() {
       Real("stillness.step_s", kStillness, &StillnessConfig::step_s, Between(0.001, 10.0), "s",
            "Paper detector: length of the steps over which the specific force is averaged "
            "before two steps are compared."),
+      Bool("stillness.raise_a_dot_max_to_noise", kStillness,
+           &StillnessConfig::raise_a_dot_max_to_noise,
+           "Paper detector: when a_dot_max_m_s2 is below the noise of a step difference on this "
+           "sensor (the 99th percentile, measured at the first rest), use that noise level "
+           "instead and say so on the stillness topic; false uses the limit as configured."),
       Real("stillness.window_s", kStillness, &StillnessConfig::window_s, Between(0.001, 10.0), "s",
            "Statistical detector: length of the sliding window over which the noise-normalised "
            "accelerometer and gyro energy is averaged."),

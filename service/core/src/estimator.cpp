@@ -328,6 +328,7 @@ void StateMachine::Publish(std::int64_t t_ns) noexcept {
   still_info_.still = pose_.still;
   still_info_.statistic = detector_->statistic();
   still_info_.threshold = detector_->threshold();
+  still_info_.threshold_raised = detector_->threshold_raised();
   still_info_.time_in_state_s = NsToS(t_ns - times_.state_since_ns);
   still_info_.implausible_tilt_drifts = levelling_.implausible_drifts();
 }

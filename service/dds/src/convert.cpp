@@ -144,6 +144,7 @@ void ToMsg(const core::StillnessInfo& stillness, std::uint64_t source_seq, std::
   out->time_in_state_s(stillness.time_in_state_s);
   out->transitions(stillness.transitions);
   out->implausible_tilt_drifts(stillness.implausible_tilt_drifts);
+  out->threshold_raised(stillness.threshold_raised);
 }
 
 core::StillnessInfo ToCore(const msg::Stillness& stillness) {
@@ -155,6 +156,7 @@ core::StillnessInfo ToCore(const msg::Stillness& stillness) {
   out.time_in_state_s = stillness.time_in_state_s();
   out.transitions = stillness.transitions();
   out.implausible_tilt_drifts = stillness.implausible_tilt_drifts();
+  out.threshold_raised = stillness.threshold_raised();
   return out;
 }
 

@@ -57,6 +57,7 @@ struct Worker::Slot {
   OutputPolicy policy;
   core::SampleCounters base_counters;  // of estimator runs before the last reset
   std::uint64_t poses_published = 0;
+  bool warned_threshold_raised = false;  // the stillness limit below the noise was logged
 
   // Preallocated output messages: device_id set once.
   msg::Pose pose_msg;
@@ -123,7 +124,22 @@ void Worker::Process(const QueuedSample& entry) {
   Track(*admitted.tracker, slot, entry);
   const core::StepResult result = slot.estimator.Step(entry.sample);
   if (result.accepted()) admitted.tracker->OnAccepted(entry.sample.t_ns);
+  if (!slot.warned_threshold_raised) WarnOfRaisedThreshold(entry.device, slot);
   Publish(slot, entry, result);
+}
+
+// Once per device, when its measured noise first shows that the configured stillness limit is
+// below what this sensor can resolve (stillness.raise_a_dot_max_to_noise raised it).
+void Worker::WarnOfRaisedThreshold(const DeviceKey& key, Slot& slot) {
+  const core::StillnessInfo& still = slot.estimator.stillness();
+  if (!still.threshold_raised) return;
+  slot.warned_threshold_raised = true;
+  Log(LogLevel::kWarn,
+      "device %s: stillness.a_dot_max_m_s2 = %g m/s^2 is below the noise of this sensor's step "
+      "difference at stillness.step_s %g s (99th percentile %.3g m/s^2, from the noise of its "
+      "first rest): the paper detector uses %.3g m/s^2 (stillness.raise_a_dot_max_to_noise)",
+      key.c_str(), config_.estimator.stillness.a_dot_max_m_s2, config_.estimator.stillness.step_s,
+      still.threshold, still.threshold);
 }
 
 Admitted Worker::Admit(const DeviceKey& key) {

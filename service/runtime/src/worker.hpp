@@ -54,6 +54,7 @@ class Worker {
   Admitted Admit(const DeviceKey& key);
   void Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry);
   void Publish(Slot& slot, const QueuedSample& entry, const core::StepResult& result);
+  void WarnOfRaisedThreshold(const DeviceKey& key, Slot& slot);
   void Write(eprosima::fastdds::dds::DataWriter* writer, void* sample);
   void Housekeeping(std::int64_t now_ns);
   void Release(const SilenceEvent& event);

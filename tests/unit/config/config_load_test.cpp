@@ -102,6 +102,11 @@ TEST(ConfigLoad, WindowsBeyondTheDeviceMemoryBudgetAreRefusedNamingTheKeys) {
   // The defaults and the paper detector's fit the default budget.
   EXPECT_TRUE(LoadString("").ok);
   EXPECT_TRUE(LoadString("stillness:\n  detector: paper\n").ok);
+  // The paper detector's history is sized by its step, and the message names that key.
+  const Errors long_step = ErrorsOf("stillness:\n  detector: paper\n  step_s: 5\n");
+  ASSERT_EQ(long_step.size(), 1u);
+  EXPECT_EQ(long_step[0].find("stillness.step_s = 5.0, bias.rest_window = 4096"), 0u)
+      << long_step[0];
 }
 
 TEST(ConfigLoad, EveryDurationIsBoundedSoNoCastToNanosecondsOverflows) {

@@ -173,13 +173,45 @@ TEST(PaperDetector, UsesStepMeansAgainstTheNonmovingLimit) {
 }
 
 TEST(PaperDetector, RawSampleDifferencesOnARealSensorNeverSayStill) {
-  // The paper's limit applied to single samples (a step of one sample) with MEMS noise.
+  // The paper's limit applied to single samples (a step of one sample) with MEMS noise, as
+  // configured (not raised to the noise).
   StillnessConfig c;
   c.detector = DetectorKind::kPaper;
   c.step_s = 1e-9;
+  c.raise_a_dot_max_to_noise = false;
   StepDifferenceDetector d(c);
-  const auto samples = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise());
+  const test::Noise noise = test::MemsNoise();
+  Calibrate(noise, &d);
+  const auto samples = test::RestMoveRest(400, 3, 0, 0, Eigen::Vector3d::Zero(), noise);
   EXPECT_LT(StillShare(d, samples, 0.5, 3.0), 0.01);
+  EXPECT_FALSE(d.threshold_raised());
+}
+
+TEST(PaperDetector, ALimitBelowTheSensorsNoiseIsRaisedToItAndSaysSo) {
+  StillnessConfig c;
+  c.detector = DetectorKind::kPaper;
+  c.step_s = 0.5;
+  const test::Noise noise = test::MemsNoise();
+  // Before the noise is measured the bootstrap limit lets the first rest be found.
+  {
+    StepDifferenceDetector d(c);
+    const auto rest = test::RestMoveRest(400, 4, 0, 0, Eigen::Vector3d::Zero(), noise);
+    EXPECT_GT(StillShare(d, rest, 1.1, 4.0), 0.95);
+    EXPECT_FALSE(d.threshold_raised());  // nothing measured yet to say so
+  }
+  StepDifferenceDetector d(c);
+  Calibrate(noise, &d);
+  const auto samples = test::RestMoveRest(400, 4, 2, 4, Eigen::Vector3d(1, 0, 0), noise);
+  // A rest: still on the raised limit, which is the 99th percentile of the difference's norm.
+  EXPECT_GT(StillShare(d, samples, 1.1, 4.0), 0.95);
+  EXPECT_TRUE(d.threshold_raised());
+  const double expected = 3.37 * noise.accel_sigma_m_s2 * std::sqrt(2.0 / 200.0);  // 0.5 s steps
+  EXPECT_NEAR(d.threshold(), expected, 0.01 * expected);
+  EXPECT_GT(d.threshold(), c.a_dot_max_m_s2);
+  // The 1 m move is still seen as motion in its middle.
+  StepDifferenceDetector e(c);
+  Calibrate(noise, &e);
+  EXPECT_LT(StillShare(e, samples, 4.6, 5.4), 0.01);
 }
 
 TEST(RestDetectorFactory, MakesTheTestTheConfigurationNames) {
@@ -228,9 +260,10 @@ TEST(StatisticalDetector, MeanAccelIsTheWindowMean) {
   EXPECT_NEAR(d.mean_accel().z(), kG, 1e-12);
 }
 
-TEST(PaperDetector, MeanAccelIsTheLastFullStepAndNoiseDoesNotMoveTheLimit) {
+TEST(PaperDetector, MeanAccelIsTheLastFullStepAndTheLimitIsAsConfiguredWhenNotRaised) {
   StillnessConfig c;
   c.step_s = 0.1;
+  c.raise_a_dot_max_to_noise = false;
   StepDifferenceDetector d(c);
   d.SetNoise(0.5, 0.1, kG);
   EXPECT_TRUE(d.calibrated());

@@ -148,6 +148,7 @@ TEST(Convert, StillnessRoundTrip) {
     s.time_in_state_s = 0.125;
     s.transitions = 17;
     s.implausible_tilt_drifts = 3;
+    s.threshold_raised = true;
     msg::Stillness m;
     ToMsg(s, 5, 123, &m);
     const core::StillnessInfo r = ToCore(ThroughCdr<msg::StillnessPubSubType>(m));
@@ -158,6 +159,7 @@ TEST(Convert, StillnessRoundTrip) {
     EXPECT_TRUE(Same(r.time_in_state_s, s.time_in_state_s));
     EXPECT_EQ(r.transitions, s.transitions);
     EXPECT_EQ(r.implausible_tilt_drifts, s.implausible_tilt_drifts);
+    EXPECT_EQ(r.threshold_raised, s.threshold_raised);
   }
 }
 

@@ -39,6 +39,11 @@ struct StillnessConfig {
   // sigma * sqrt(2 / n).
   double a_dot_max_m_s2 = 1.5e-3;
   double step_s = 0.5;
+  // The difference of two step means of n samples has noise sigma * sqrt(2 / n) per axis; a limit
+  // below it never sees a rest. When true the limit in use is raised to the 99th percentile of
+  // that noise (measured at the first rest; the bootstrap accelerometer limit before it) and the
+  // stillness topic says so (threshold_raised). When false the configured limit is used as given.
+  bool raise_a_dot_max_to_noise = true;
 
   // --- the statistical test ---
   // Over a sliding window: mean of |a - g_dir * g|^2 / sigma_a^2 + |w - b_g|^2 / sigma_w^2 per

@@ -36,6 +36,10 @@ class RestDetector {
   double statistic() const noexcept { return statistic_; }  // still while <= threshold()
   double threshold() const noexcept { return threshold_; }
   bool calibrated() const noexcept { return calibrated_; }
+  // The configured limit was below what this sensor's noise lets the test resolve, and the
+  // threshold in use was raised to that noise (the paper detector; the statistical one is
+  // already on the noise's scale).
+  bool threshold_raised() const noexcept { return threshold_raised_; }
   // Seconds of recent data that a motion may occupy before this test sees it.
   virtual double lag_s() const noexcept = 0;
   // The mean specific force (body) over the samples the verdict was taken on.
@@ -53,6 +57,7 @@ class RestDetector {
   bool still_ = false;
   double statistic_ = 0.0;
   double threshold_ = 0.0;
+  bool threshold_raised_ = false;
 
  private:
   bool calibrated_ = false;

@@ -1,7 +1,10 @@
 // StepDifferenceDetector (stillness.detector: paper): the seed paper's moving test.
 // a_i = mean body specific force over step i (step_s); rest while |a_i - a_(i-1)| <= a_dot_max.
 // On single samples the test is meaningless (a MEMS sensor's noise exceeds the limit on every
-// sample); over a step of n samples the difference has noise sigma * sqrt(2 / n).
+// sample); over a step of n samples the difference has noise sigma * sqrt(2 / n) per axis. With
+// stillness.raise_a_dot_max_to_noise the limit in use is at least the 99th percentile of the norm
+// of that difference at rest (kDifferenceSigmas), from the noise measured at the first rest, or
+// from the bootstrap accelerometer limit before it (so that the first rest can be found at all).
 #pragma once
 
 #include <Eigen/Core>
@@ -28,8 +31,11 @@ class StepDifferenceDetector final : public RestDetector {
   bool force_gates_apply() const noexcept override { return false; }
 
  private:
-  // The limit is absolute (a_dot_max): the measured noise changes nothing.
-  void UseNoise(double, double, double, double) noexcept override {}
+  void UseNoise(double accel_sigma_m_s2, double, double, double) noexcept override {
+    sigma_a_ = accel_sigma_m_s2;
+  }
+  // The limit for a step of n samples: a_dot_max, or the noise level when that is higher.
+  void SetLimit(std::size_t n) noexcept;
 
   StillnessConfig config_;
   // The step being filled and the last full one.
@@ -38,6 +44,7 @@ class StepDifferenceDetector final : public RestDetector {
   std::size_t step_n_ = 0;
   bool have_prev_step_ = false;
   Eigen::Vector3d prev_step_mean_ = Eigen::Vector3d::Zero();
+  double sigma_a_ = 0.0;  // per-axis accelerometer noise measured at the first rest
 };
 
 }  // namespace imupos::core

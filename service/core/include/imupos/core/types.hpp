@@ -55,6 +55,8 @@ struct StillnessInfo {
   bool still = false;      // detector says rest (after the entry dwell)
   double statistic = 0.0;  // detector statistic; still when below threshold
   double threshold = 0.0;  // the threshold it is compared with
+  // The configured limit was below this sensor's noise and `threshold` was raised to it.
+  bool threshold_raised = false;
   double time_in_state_s = 0.0;
   std::uint64_t transitions = 0;  // number of still<->moving changes since start
   // Stops whose tilt the gyro cannot have drifted: the learned motion tilt drift was dropped.
