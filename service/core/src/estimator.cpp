@@ -204,6 +204,10 @@ void StateMachine::StepStill(const ImuSample& s, double dt_s, bool rest_claimed)
     if (estimates_.Stats(s.t_ns - lag_ns_, &st)) {
       estimates_.RefineNoise(st);
       Calibrate();
+      // Once only: a gyro whose window means do not move at all (a constant or coarsely
+      // quantised output) measures 0 again, and retrying cost a whole-window pass per sample
+      // (450 us instead of 1 us) for as long as the rest lasted.
+      calibration_pending_ = false;
     }
   }
 }

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "analytic.hpp"
 #include "imupos/core/estimator.hpp"
@@ -458,6 +460,37 @@ TEST(Estimator, PaperDetectorIsSelectableAndWorksOnAQuietSensor) {
   ASSERT_TRUE(r.poses.back().valid);
   EXPECT_TRUE(r.poses.back().still);
   EXPECT_NEAR(r.poses.back().p_nav_m.x(), 1.0, 0.05);
+}
+
+// Seconds spent stepping a fresh estimator through the samples (a ratio of two such runs in the
+// same process is what a test may compare; never an absolute time).
+double StepSeconds(const std::vector<ImuSample>& samples) {
+  DeviceEstimator e{EstimatorConfig{}};
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& s : samples) e.Step(s);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TEST(Estimator, AConstantSensorOutputCostsNoMoreThanANoisyOne) {
+  // A gyro whose output does not move at all (constant, or quantised coarsely) measured a zero
+  // window-mean noise, and the calibration retried a whole-window pass on every sample of the
+  // rest: 450 us per sample instead of about 1, a device that could stall the service's worker.
+  std::vector<ImuSample> constant, noisy;
+  const auto noisy_rest =
+      test::RestMoveRest(400, 30, 0, 0, Eigen::Vector3d::Zero(), test::MemsNoise());
+  for (std::size_t k = 0; k < noisy_rest.size(); ++k) {
+    ImuSample s;
+    s.t_ns = noisy_rest[k].t_ns;
+    s.accel_m_s2 = Eigen::Vector3d(0, 0, kG);
+    s.gyro_rad_s.setZero();
+    constant.push_back(s);
+  }
+  noisy = noisy_rest;
+  // Warm both code paths once, then compare.
+  StepSeconds(noisy);
+  const double noisy_s = StepSeconds(noisy);
+  const double constant_s = StepSeconds(constant);
+  EXPECT_LT(constant_s, 20.0 * noisy_s) << constant_s << " s against " << noisy_s << " s";
 }
 
 }  // namespace
