@@ -359,6 +359,14 @@ service:
   # Range: a name of a-z, 0-9 and _.
   dds_profile: "network"
 
+  # Readings the hand-over queue between the DDS threads and the worker holds; a device may hold an
+  # equal share of it (capacity / (devices with readings queued + 1)).
+  # 16384 readings are 0.25 s of 64 devices at 1 kHz, far more than the worker lags behind in steady
+  # state; a longer stall, or one device's burst beyond its share, is dropped and counted
+  # (samples_queue_overflow, and queue_dropped on the device whose readings they were).
+  # Unit: readings. Range: [16, 4194304].
+  queue_capacity: 16384
+
   # Largest number of devices served at once, each with its own estimator.
   # Unit: devices. Range: [1, 100000].
   max_devices: 64
@@ -373,6 +381,15 @@ service:
   # A device silent this long is reported stale.
   # Unit: s. Range: [0.01, 86400].
   stale_after_s: 2.0
+
+  # A device's readings come from one writer, its owner: another writer's readings are refused and
+  # counted while the owner has sent within this long; after that (or at once when the owner's
+  # writer left DDS) the other writer takes the device over.
+  # A publisher that restarts cleanly leaves DDS first, so its new writer takes over at once; one
+  # that crashed is replaced after this silence. A second publisher on a running device's id (a
+  # mistake or an attack) is counted in foreign_readings and can neither feed nor reset it.
+  # Unit: s. Range: [0, 86400].
+  writer_takeover_s: 2.0
 
   # A device silent this long is released and its estimator freed.
   # It must not be shorter than stale_after_s.

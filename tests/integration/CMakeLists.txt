@@ -47,6 +47,8 @@ foreach(name
     BadSamplesRejectedCountedAndIsolated
     PublisherRestartHandledAndReported
     BurstAtTenTimesNominalRateReportsLosses
+    ASecondWriterOnADeviceIdIsRefusedAndChangesNothing
+    OneDevicesBurstIsDroppedOnThatDeviceAlone
     BadConfigurationStopsStartup
     DevicesBeyondMaximumRefusedAndSilentOnesReleased
     UdpOnlyProfileGivesTheSameOutputs

@@ -491,6 +491,80 @@ TEST_F(ServiceTest, BurstAtTenTimesNominalRateReportsLosses) {
   StopServiceAndCheckClean();
 }
 
+// 6b. A second writer on a running device's id (a mistake or an attack) is refused and counted
+// while the owner sends: the owner's outputs are exactly those of its own stream. Once two writers
+// on one id caused 11868 estimator resets and 91 % of poses invalid.
+TEST_F(ServiceTest, ASecondWriterOnADeviceIdIsRefusedAndChangesNothing) {
+  ASSERT_NO_FATAL_FAILURE(StartService(13));
+  const StreamSpec owner = Device("owned", 81);
+  StreamSpec intruder = Device("owned", 82, 3.0, -2.0);
+  intruder.t0_ns = 500'000'000;  // its clock behind the owner's: it would reset the device
+  const auto readings = BuildStream(owner);
+  ChildProcess& a = StartPublisher({owner}, {"--pace", "0.5"});  // 16 s of readings
+  ASSERT_TRUE(
+      WaitUntil([&] { return collector().DeviceStatus("owned").received() >= 200; }, seconds(30)));
+  ASSERT_NO_FATAL_FAILURE(RunPublisher({intruder}, {"--pace", "4"}));
+  const bool owner_still_sending = a.running();
+  ASSERT_EQ(a.Wait(seconds(60)), 0) << a.Log();
+  ASSERT_NO_FATAL_FAILURE(WaitProcessed("owned", readings.size()));
+  ASSERT_NO_FATAL_FAILURE(ExpectOutputs("owned", ComputeExpected("owned", readings, config_)));
+  const msg::DeviceStatus s = collector().DeviceStatus("owned");
+  EXPECT_EQ(s.received(), readings.size()) << "only the owner's readings were processed";
+  EXPECT_EQ(s.resets(), 0u);
+  EXPECT_EQ(s.seq_gaps(), 0u);
+  if (owner_still_sending) {
+    EXPECT_EQ(s.writer_changes(), 0u);
+    EXPECT_EQ(s.foreign_readings(), BuildStream(intruder).size());
+  }
+  std::cout << "second writer: " << s.foreign_readings() << " readings refused, owner still "
+            << (owner_still_sending ? "sending" : "done") << " when it ended\n";
+  StopServiceAndCheckClean();
+}
+
+// 6c. One device bursting as fast as it can, in batches of 64, beside calm devices: the burst is
+// dropped and counted on the bursting device, the calm ones lose nothing and their outputs are
+// exact. Once the burst overflowed the shared queue: the others lost readings, and one that lost
+// 2418 reported x = 29.8 m with valid true.
+TEST_F(ServiceTest, OneDevicesBurstIsDroppedOnThatDeviceAlone) {
+  ASSERT_NO_FATAL_FAILURE(
+      StartService(14, "  queue_capacity: 512\n  pose_rate_hz: 50\n  release_after_s: 600\n"));
+  StreamSpec burst = Device("burst", 91);
+  burst.rest_s = 20.0;  // 42 s of readings at 200 Hz, sent as fast as possible
+  std::vector<StreamSpec> calm;
+  for (int i = 0; i < 3; ++i) calm.push_back(Device("calm" + std::to_string(i), 92 + i));
+  ChildProcess& c = StartPublisher(calm, {"--pace", "1"});
+  ChildProcess& b = StartPublisher({burst}, {"--pace", "0", "--batch", "64"});
+  ASSERT_EQ(b.Wait(seconds(60)), 0) << b.Log();
+  const auto readings = BuildStream(burst);
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        const msg::DeviceStatus d = collector().DeviceStatus("burst");
+        return d.received() + d.queue_dropped() >= readings.size();
+      },
+      seconds(30)));
+  ASSERT_EQ(c.Wait(seconds(60)), 0) << c.Log();
+  for (const auto& spec : calm) {
+    const auto calm_readings = BuildStream(spec);
+    ASSERT_NO_FATAL_FAILURE(WaitProcessed(spec.device_id, calm_readings.size()));
+    ASSERT_NO_FATAL_FAILURE(
+        ExpectOutputs(spec.device_id, ComputeExpected(spec.device_id, calm_readings, config_)));
+    const msg::DeviceStatus d = collector().DeviceStatus(spec.device_id);
+    EXPECT_EQ(d.seq_missing(), 0u) << spec.device_id;
+    EXPECT_EQ(d.queue_dropped(), 0u) << spec.device_id;
+  }
+  const msg::DeviceStatus d = collector().DeviceStatus("burst");
+  // Reliable and acknowledged: whatever did not reach the estimator was dropped by the queue,
+  // counted on this device, the end of the burst included (no later reading reveals it as a gap).
+  EXPECT_EQ(d.received() + d.queue_dropped(), readings.size()) << "every reading accounted for";
+  EXPECT_GE(d.queue_dropped(), d.seq_missing());
+  const msg::ServiceStatus status = collector().LastStatus();
+  EXPECT_EQ(status.samples_queue_overflow(), d.queue_dropped()) << "every drop on the burster";
+  std::cout << "burst: " << d.received() << " received, " << d.queue_dropped()
+            << " dropped by the queue (" << status.samples_queue_share_dropped()
+            << " for its share), calm devices untouched\n";
+  StopServiceAndCheckClean();
+}
+
 // 7. A bad configuration stops start-up with a message naming key, value and rule.
 TEST_F(ServiceTest, BadConfigurationStopsStartup) {
   const std::string path = dir_ + "/bad.yaml";

@@ -406,6 +406,10 @@ std::vector<Entry> MakeEntries() {
                  "imupos_participant_<name> of the QoS file. Shipped: network (shared memory and "
                  "UDP on every interface), network_udp (UDP only, for containers), loopback and "
                  "loopback_udp (this host only: tests, benchmarks, a one-machine demo)."),
+      Integer("service.queue_capacity", kService, &ServiceConfig::queue_capacity,
+              Between(16, 4194304), "readings",
+              "Readings the hand-over queue between the DDS threads and the worker holds; a device "
+              "may hold an equal share of it (capacity / (devices with readings queued + 1))."),
       Integer("service.max_devices", kService, &ServiceConfig::max_devices, Between(1, 100000),
               "devices", "Largest number of devices served at once, each with its own estimator."),
       Real("service.device_memory_mb", kService, &ServiceConfig::device_memory_mb,
@@ -413,6 +417,11 @@ std::vector<Entry> MakeEntries() {
            "Memory one device's estimator may hold: its windows (stillness.window_s, "
            "bias.rest_window) are sized at start and checked against it, so that max_devices "
            "estimators fit the host."),
+      Real("service.writer_takeover_s", kService, &ServiceConfig::writer_takeover_s,
+           Between(0.0, 86400.0), "s",
+           "A device's readings come from one writer, its owner: another writer's readings are "
+           "refused and counted while the owner has sent within this long; after that (or at once "
+           "when the owner's writer left DDS) the other writer takes the device over."),
       Real("service.stale_after_s", kService, &ServiceConfig::stale_after_s, Between(0.01, 86400.0),
            "s", "A device silent this long is reported stale."),
       Real("service.release_after_s", kService, &ServiceConfig::release_after_s,

@@ -180,6 +180,8 @@ void ToMsg(const DeviceStatus& status, msg::DeviceStatus* out) {
   out->seq_out_of_order(status.stream.seq_out_of_order);
   out->writer_changes(status.stream.writer_changes);
   out->resets(status.stream.resets);
+  out->foreign_readings(status.stream.foreign_readings);
+  out->queue_dropped(status.stream.queue_dropped);
   out->poses_published(status.poses_published);
 }
 
@@ -204,6 +206,8 @@ DeviceStatus FromMsg(const msg::DeviceStatus& status) {
   out.stream.seq_out_of_order = status.seq_out_of_order();
   out.stream.writer_changes = status.writer_changes();
   out.stream.resets = status.resets();
+  out.stream.foreign_readings = status.foreign_readings();
+  out.stream.queue_dropped = status.queue_dropped();
   out.poses_published = status.poses_published();
   return out;
 }
@@ -217,10 +221,12 @@ void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->devices_stale(status.devices_stale);
   out->devices_created(status.devices_created);
   out->devices_released(status.devices_released);
+  out->devices_evicted(status.devices_evicted);
   out->devices_refused(status.devices_refused);
   out->samples_refused(status.samples_refused);
   out->samples_bad_device_id(status.samples_bad_device_id);
   out->samples_queue_overflow(status.samples_queue_overflow);
+  out->samples_queue_share_dropped(status.samples_queue_share_dropped);
   out->queue_capacity(status.queue_capacity);
   out->queue_high_water(status.queue_high_water);
   out->dds_samples_lost(status.dds_samples_lost);
@@ -246,10 +252,12 @@ ServiceStatus FromMsg(const msg::ServiceStatus& status) {
   out.devices_stale = status.devices_stale();
   out.devices_created = status.devices_created();
   out.devices_released = status.devices_released();
+  out.devices_evicted = status.devices_evicted();
   out.devices_refused = status.devices_refused();
   out.samples_refused = status.samples_refused();
   out.samples_bad_device_id = status.samples_bad_device_id();
   out.samples_queue_overflow = status.samples_queue_overflow();
+  out.samples_queue_share_dropped = status.samples_queue_share_dropped();
   out.queue_capacity = status.queue_capacity();
   out.queue_high_water = status.queue_high_water();
   out.dds_samples_lost = status.dds_samples_lost();

@@ -5,8 +5,17 @@ namespace imupos::runtime {
 ArrivalVerdict DeviceTracker::OnReading(const WriterId& writer, std::uint64_t seq,
                                         std::int64_t t_ns, std::int64_t received_ns) noexcept {
   ArrivalVerdict verdict;
+  if (have_writer_ && writer != writer_ && !owner_gone_ && takeover_after_ns_ > 0 &&
+      received_ns - last_received_ns_ <= takeover_after_ns_) {
+    // The owner is sending: a second writer on its id (a mistake or an attack) may neither feed
+    // the device nor reset it, nor keep it from going stale.
+    ++counters_.foreign_readings;
+    verdict.foreign = true;
+    return verdict;
+  }
   last_received_ns_ = received_ns;
   last_t_ns_ = t_ns;
+  ++readings_;
   if (stale_) {
     stale_ = false;
     verdict.back_from_stale = true;
@@ -14,12 +23,13 @@ ArrivalVerdict DeviceTracker::OnReading(const WriterId& writer, std::uint64_t se
   if (have_writer_ && writer != writer_) TakeOver(t_ns, &verdict);
   writer_ = writer;
   have_writer_ = true;
+  owner_gone_ = false;
   Sequence(seq, &verdict);
   return verdict;
 }
 
-// A new DataWriter took the device over: its publisher restarted (or a second one runs). Its
-// sequence numbers start afresh.
+// A new DataWriter took the device over: its publisher restarted (the owner left DDS or fell
+// silent for the takeover time). Its sequence numbers start afresh.
 void DeviceTracker::TakeOver(std::int64_t t_ns, ArrivalVerdict* verdict) noexcept {
   ++counters_.writer_changes;
   verdict->writer_changed = true;

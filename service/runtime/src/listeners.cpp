@@ -24,6 +24,25 @@ WriterId ToWriterId(const fdds::InstanceHandle_t& handle) {
 
 }  // namespace
 
+void QueueWriterGone(SampleQueue* queue, const fdds::SubscriptionMatchedStatus& info) noexcept {
+  if (info.current_count_change >= 0) return;
+  QueuedSample marker;
+  marker.writer = ToWriterId(info.last_publication_handle);
+  marker.received_ns = SteadyNs();
+  marker.writer_gone = true;
+  queue->Push(marker);
+}
+
+void ImuListener::on_subscription_matched(fdds::DataReader* /*reader*/,
+                                          const fdds::SubscriptionMatchedStatus& info) {
+  QueueWriterGone(queue_, info);
+}
+
+void ImuBatchListener::on_subscription_matched(fdds::DataReader* /*reader*/,
+                                               const fdds::SubscriptionMatchedStatus& info) {
+  QueueWriterGone(queue_, info);
+}
+
 void ImuListener::on_data_available(fdds::DataReader* reader) {
   // Fast DDS may call this from more than one receive thread (SHM and UDP): msg_ is guarded.
   std::lock_guard<std::mutex> lock(mutex_);

@@ -14,11 +14,19 @@
 
 namespace imupos::runtime {
 
+// A writer of an input topic left DDS: a marker through the queue (after its last readings), so
+// that another writer may take over its devices at once.
+void QueueWriterGone(SampleQueue* queue,
+                     const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) noexcept;
+
 // Takes single readings off imupos/imu on Fast DDS's threads and queues them. Nothing else.
 class ImuListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
   explicit ImuListener(SampleQueue* queue) : queue_(queue) {}
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader* reader,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override;
 
  private:
   SampleQueue* queue_;
@@ -33,6 +41,9 @@ class ImuBatchListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
   explicit ImuBatchListener(SampleQueue* queue) : queue_(queue) { msg_.readings().reserve(64); }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader* reader,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override;
 
  private:
   SampleQueue* queue_;

@@ -1,12 +1,49 @@
 #include "imupos/runtime/sample_queue.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace imupos::runtime {
 
-SampleQueue::SampleQueue(std::size_t capacity) : ring_(capacity) {}
+namespace {
+// Buckets per device held: collisions of distinct ids stay rare.
+constexpr std::size_t kBucketsPerDevice = 4;
+}  // namespace
+
+SampleQueue::SampleQueue(std::size_t capacity, std::size_t devices)
+    : ring_(capacity), buckets_(std::max<std::size_t>(devices, 1) * kBucketsPerDevice) {
+  pending_.reserve(buckets_.size());
+}
 
 bool SampleQueue::Push(const QueuedSample& entry) noexcept { return PushMany(&entry, 1) == 0; }
+
+bool SampleQueue::Admit(QueuedSample& entry) noexcept {
+  if (entry.writer_gone) return !ring_.full();  // a marker, not a device's reading
+  entry.bucket = static_cast<std::uint32_t>(DeviceKeyHash{}(entry.device) % buckets_.size());
+  Bucket& bucket = buckets_[entry.bucket];
+  // Shared by the devices with readings queued (this one included) and one more: a share is always
+  // left for a device that has none queued yet (a burster alone holds at most half the ring).
+  const std::size_t sharing = active_buckets_ + (bucket.queued == 0 ? 1 : 0) + 1;
+  const bool over_share = bucket.queued >= std::max<std::size_t>(ring_.capacity() / sharing, 1);
+  if (ring_.full() || over_share) {  // never overwrite: the newest are dropped and counted
+    if (over_share && !ring_.full()) share_drops_.fetch_add(1, std::memory_order_relaxed);
+    if (bucket.pending_drops == 0 || bucket.pending_device == entry.device) {
+      if (bucket.pending_drops == 0 && pending_.size() < pending_.capacity()) {
+        pending_.push_back(entry.bucket);
+      }
+      bucket.pending_device = entry.device;
+      if (bucket.pending_drops < std::numeric_limits<std::uint32_t>::max()) ++bucket.pending_drops;
+    }
+    return false;
+  }
+  entry.dropped_before = 0;
+  if (bucket.pending_drops > 0 && bucket.pending_device == entry.device) {
+    entry.dropped_before = bucket.pending_drops;
+    bucket.pending_drops = 0;
+  }
+  if (bucket.queued++ == 0) ++active_buckets_;
+  return true;
+}
 
 std::size_t SampleQueue::PushMany(const QueuedSample* entries, std::size_t count) noexcept {
   std::size_t dropped = 0;
@@ -15,11 +52,12 @@ std::size_t SampleQueue::PushMany(const QueuedSample* entries, std::size_t count
     std::lock_guard<std::mutex> lock(mutex_);
     was_empty = ring_.empty();
     for (std::size_t i = 0; i < count; ++i) {
-      if (ring_.full()) {  // never overwrite: the newest are dropped and counted
-        dropped = count - i;
-        break;
+      QueuedSample entry = entries[i];
+      if (!Admit(entry)) {
+        ++dropped;
+        continue;
       }
-      ring_.PushBack(entries[i]);
+      ring_.PushBack(entry);
     }
     if (ring_.size() > high_water_.load(std::memory_order_relaxed)) {
       high_water_.store(ring_.size(), std::memory_order_relaxed);
@@ -38,10 +76,26 @@ std::size_t SampleQueue::PopUntil(std::vector<QueuedSample>* out,
   woken_ = false;
   const std::size_t n = std::min(ring_.size(), out->size());
   for (std::size_t i = 0; i < n; ++i) {
-    (*out)[i] = ring_.front();
+    QueuedSample& entry = (*out)[i];
+    entry = ring_.front();
     ring_.PopFront();
+    if (!entry.writer_gone && --buckets_[entry.bucket].queued == 0) --active_buckets_;
   }
-  return n;
+  // Drops not handed over with a later reading (the device sent none since: the end of a burst)
+  // go out on their own, so that every drop counts on its device.
+  std::size_t k = n;
+  while (k < out->size() && !pending_.empty()) {
+    Bucket& bucket = buckets_[pending_.back()];
+    pending_.pop_back();
+    if (bucket.pending_drops == 0) continue;  // handed over with a reading meanwhile
+    QueuedSample& entry = (*out)[k++];
+    entry = QueuedSample{};
+    entry.device = bucket.pending_device;
+    entry.drops_only = true;
+    entry.dropped_before = bucket.pending_drops;
+    bucket.pending_drops = 0;
+  }
+  return k;
 }
 
 void SampleQueue::Wake() {

@@ -20,7 +20,8 @@ class Service::Impl {
  public:
   Impl(const config::Config& config, const ServiceOptions& options)
       : config_(config),
-        queue_(options.queue_capacity),
+        queue_(static_cast<std::size_t>(config.service.queue_capacity),
+               static_cast<std::size_t>(config.service.max_devices)),
         imu_listener_(&queue_),
         batch_listener_(&queue_) {
     participant_ = std::make_unique<dds::Participant>(
@@ -72,11 +73,12 @@ class Service::Impl {
 
     // Readers last: samples may arrive as soon as they exist, and the worker is not running yet
     // (they wait in the queue).
-    e.imu = p.MakeReader(imu, dds::kProfileImuReader, &imu_listener_,
-                         fdds::StatusMask::data_available());
+    // Data, and writers leaving (a device's owner gone: another writer may take it over).
+    const fdds::StatusMask input_mask = fdds::StatusMask::data_available()
+                                        << fdds::StatusMask::subscription_matched();
+    e.imu = p.MakeReader(imu, dds::kProfileImuReader, &imu_listener_, input_mask);
     CheckInstanceLimit(e.imu->get_qos().resource_limits().max_instances, dds::kProfileImuReader);
-    e.batch = p.MakeReader(batch, dds::kProfileImuBatchReader, &batch_listener_,
-                           fdds::StatusMask::data_available());
+    e.batch = p.MakeReader(batch, dds::kProfileImuBatchReader, &batch_listener_, input_mask);
     CheckInstanceLimit(e.batch->get_qos().resource_limits().max_instances,
                        dds::kProfileImuBatchReader);
     return e;

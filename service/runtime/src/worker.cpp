@@ -31,6 +31,7 @@ DeviceRegistryConfig RegistryConfigOf(const config::ServiceConfig& service) {
   registry.max_devices = static_cast<std::size_t>(service.max_devices);
   registry.stale_after_ns = core::SToNs(service.stale_after_s);
   registry.release_after_ns = core::SToNs(service.release_after_s);
+  registry.writer_takeover_ns = core::SToNs(service.writer_takeover_s);
   return registry;
 }
 
@@ -118,10 +119,21 @@ void Worker::Drain() {
 
 // The per-sample path: no allocation once the device exists, no logging but for rare events.
 void Worker::Process(const QueuedSample& entry) {
-  const Admitted admitted = Admit(entry.device);
+  if (entry.writer_gone) {
+    registry_.WriterGone(entry.writer);
+    return;
+  }
+  if (entry.drops_only) {  // the queue's drops of a device that sent nothing since
+    if (DeviceTracker* tracker = registry_.Find(entry.device)) {
+      tracker->OnQueueDrops(entry.dropped_before);
+    }
+    return;
+  }
+  const Admitted admitted = Admit(entry.device, entry.received_ns);
   if (admitted.tracker == nullptr) return;
   Slot& slot = *slots_[admitted.slot];
-  Track(*admitted.tracker, slot, entry);
+  admitted.tracker->OnQueueDrops(entry.dropped_before);
+  if (!Track(*admitted.tracker, slot, entry)) return;
   const core::StepResult result = slot.estimator.Step(entry.sample);
   if (result.accepted()) admitted.tracker->OnAccepted(entry.sample.t_ns);
   if (!slot.warned_threshold_raised) WarnOfRaisedThreshold(entry.device, slot);
@@ -142,8 +154,9 @@ void Worker::WarnOfRaisedThreshold(const DeviceKey& key, Slot& slot) {
       still.threshold, still.threshold);
 }
 
-Admitted Worker::Admit(const DeviceKey& key) {
-  const Admitted admitted = registry_.Admit(key);
+Admitted Worker::Admit(const DeviceKey& key, std::int64_t now_ns) {
+  const Admitted admitted = registry_.Admit(key, now_ns);
+  if (admitted.evicted) Release(admitted.evicted_event);
   if (admitted.admission == Admission::kCreated) {
     slots_[admitted.slot] = std::make_unique<Slot>(key, config_.estimator, policy_config_);
     Log(LogLevel::kInfo, "device %s: first sample, estimator created (%zu devices)", key.c_str(),
@@ -155,10 +168,21 @@ Admitted Worker::Admit(const DeviceKey& key) {
   return admitted;
 }
 
-void Worker::Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry) {
+bool Worker::Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry) {
   const ArrivalVerdict verdict =
       tracker.OnReading(entry.writer, entry.seq, entry.sample.t_ns, entry.received_ns);
   const char* id = entry.device.c_str();
+  if (verdict.foreign) {
+    // Logged at the first refused reading and then at every 10000th: a flood cannot flood the log.
+    const std::uint64_t n = tracker.counters().foreign_readings;
+    if (n % 10000 == 1) {
+      Log(LogLevel::kWarn,
+          "device %s: readings of a second writer refused while its owner sends (%llu so far; "
+          "service.writer_takeover_s)",
+          id, static_cast<unsigned long long>(n));
+    }
+    return false;
+  }
   if (verdict.back_from_stale) Log(LogLevel::kInfo, "device %s: samples again", id);
   if (verdict.reset) {
     slot.base_counters += slot.estimator.counters();
@@ -174,6 +198,7 @@ void Worker::Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry
         static_cast<unsigned long long>(verdict.missing),
         static_cast<unsigned long long>(entry.seq));
   }
+  return true;
 }
 
 void Worker::Publish(Slot& slot, const QueuedSample& entry, const core::StepResult& result) {
@@ -228,8 +253,16 @@ void Worker::Release(const SilenceEvent& event) {
   entities_.pose->dispose(&slot->pose_msg, fdds::HANDLE_NIL);
   entities_.bias->dispose(&slot->bias_msg, fdds::HANDLE_NIL);
   entities_.stillness->dispose(&slot->stillness_msg, fdds::HANDLE_NIL);
-  Log(LogLevel::kInfo, "device %s: released after %.1f s of silence (estimator freed)",
-      event.key.c_str(), config_.service.release_after_s);
+  if (event.kind == SilenceEvent::Kind::kEvicted) {
+    Log(LogLevel::kInfo,
+        "device %s: evicted for a new device after %.1f s of silence with fewer than %llu "
+        "readings (all service.max_devices slots held)",
+        event.key.c_str(), core::NsToS(event.silent_ns),
+        static_cast<unsigned long long>(kEstablishedReadings));
+  } else {
+    Log(LogLevel::kInfo, "device %s: released after %.1f s of silence (estimator freed)",
+        event.key.c_str(), config_.service.release_after_s);
+  }
 }
 
 void Worker::PublishStatus(std::int64_t now_ns) {
@@ -249,10 +282,12 @@ void Worker::FillServiceCounts(std::int64_t now_ns) {
   s.devices_active = static_cast<std::uint32_t>(registry_.size());
   s.devices_created = registry_.devices_created();
   s.devices_released = registry_.devices_released();
+  s.devices_evicted = registry_.devices_evicted();
   s.devices_refused = registry_.devices_refused();
   s.samples_refused = registry_.samples_refused();
   s.samples_bad_device_id = registry_.samples_bad_device_id();
   s.samples_queue_overflow = queue_->overflow_count();
+  s.samples_queue_share_dropped = queue_->share_drops();
   s.queue_capacity = static_cast<std::uint32_t>(queue_->capacity());
   s.queue_high_water = static_cast<std::uint32_t>(queue_->high_water());
 }

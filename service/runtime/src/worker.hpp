@@ -51,8 +51,9 @@ class Worker {
 
   void Drain();
   void Process(const QueuedSample& entry);
-  Admitted Admit(const DeviceKey& key);
-  void Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry);
+  Admitted Admit(const DeviceKey& key, std::int64_t now_ns);
+  // False when the reading is refused (a second writer while the owner sends).
+  bool Track(DeviceTracker& tracker, Slot& slot, const QueuedSample& entry);
   void Publish(Slot& slot, const QueuedSample& entry, const core::StepResult& result);
   void WarnOfRaisedThreshold(const DeviceKey& key, Slot& slot);
   void Write(eprosima::fastdds::dds::DataWriter* writer, void* sample);

@@ -188,6 +188,8 @@ DeviceStatus MakeDeviceStatus(const std::string& id, std::uint64_t base) {
   d.stream.seq_out_of_order = base + 11;
   d.stream.writer_changes = base + 12;
   d.stream.resets = base + 13;
+  d.stream.foreign_readings = base + 16;
+  d.stream.queue_dropped = base + 17;
   d.poses_published = std::numeric_limits<std::uint64_t>::max() - base;
   return d;
 }
@@ -208,6 +210,8 @@ void ExpectSame(const DeviceStatus& r, const DeviceStatus& d) {
   EXPECT_EQ(r.stream.seq_out_of_order, d.stream.seq_out_of_order);
   EXPECT_EQ(r.stream.writer_changes, d.stream.writer_changes);
   EXPECT_EQ(r.stream.resets, d.stream.resets);
+  EXPECT_EQ(r.stream.foreign_readings, d.stream.foreign_readings);
+  EXPECT_EQ(r.stream.queue_dropped, d.stream.queue_dropped);
   EXPECT_EQ(r.poses_published, d.poses_published);
 }
 
@@ -221,10 +225,12 @@ ServiceStatus MakeServiceStatus() {
   s.devices_stale = 1;
   s.devices_created = 101;
   s.devices_released = 99;
+  s.devices_evicted = 98;
   s.devices_refused = 3;
   s.samples_refused = 104;
   s.samples_bad_device_id = 105;
   s.samples_queue_overflow = 106;
+  s.samples_queue_share_dropped = 105;
   s.queue_capacity = 16384;
   s.queue_high_water = 16383;
   s.dds_samples_lost = 107;
@@ -252,10 +258,12 @@ TEST(Convert, ServiceStatusRoundTrip) {
   EXPECT_EQ(r.devices_stale, s.devices_stale);
   EXPECT_EQ(r.devices_created, s.devices_created);
   EXPECT_EQ(r.devices_released, s.devices_released);
+  EXPECT_EQ(r.devices_evicted, s.devices_evicted);
   EXPECT_EQ(r.devices_refused, s.devices_refused);
   EXPECT_EQ(r.samples_refused, s.samples_refused);
   EXPECT_EQ(r.samples_bad_device_id, s.samples_bad_device_id);
   EXPECT_EQ(r.samples_queue_overflow, s.samples_queue_overflow);
+  EXPECT_EQ(r.samples_queue_share_dropped, s.samples_queue_share_dropped);
   EXPECT_EQ(r.queue_capacity, s.queue_capacity);
   EXPECT_EQ(r.queue_high_water, s.queue_high_water);
   EXPECT_EQ(r.dds_samples_lost, s.dds_samples_lost);

@@ -98,6 +98,49 @@ TEST(DeviceTracker, NewWriterWithItsClockGoingOnRestartsTheSequenceOnly) {
   EXPECT_EQ(tracker.counters().resets, 0u);
 }
 
+TEST(DeviceTracker, ASecondWriterIsRefusedWhileTheOwnerSends) {
+  // A foreign writer sending 12 messages once caused 9 estimator resets, and two writers on one
+  // id 11868 resets and 91 % of poses invalid.
+  DeviceTracker tracker(500 * kMs);
+  Feed(&tracker, Writer(1), 0, 100, 1000 * kMs);  // the owner, every 5 ms up to 1500 ms
+  const std::int64_t last_received = tracker.last_received_ns();
+  for (int k = 0; k < 12; ++k) {
+    const ArrivalVerdict v = tracker.OnReading(Writer(2), 0, 0, last_received + k * kMs);
+    EXPECT_TRUE(v.foreign);
+    EXPECT_FALSE(v.writer_changed);
+    EXPECT_FALSE(v.reset);
+  }
+  EXPECT_EQ(tracker.counters().foreign_readings, 12u);
+  EXPECT_EQ(tracker.counters().writer_changes, 0u);
+  EXPECT_EQ(tracker.counters().resets, 0u);
+  EXPECT_EQ(tracker.last_received_ns(), last_received) << "a foreign writer keeps nothing alive";
+  // The owner goes on as if nothing happened.
+  const ArrivalVerdict own = tracker.OnReading(Writer(1), 101, 1505 * kMs, last_received + 5 * kMs);
+  EXPECT_FALSE(own.foreign);
+  EXPECT_EQ(own.missing, 0u);
+}
+
+TEST(DeviceTracker, AnotherWriterTakesOverWhenTheOwnerIsSilentOrLeftDds) {
+  DeviceTracker tracker(500 * kMs);
+  Feed(&tracker, Writer(1), 0, 10, 1000 * kMs);
+  const std::int64_t last = tracker.last_received_ns();
+  EXPECT_TRUE(tracker.OnReading(Writer(2), 0, 5000 * kMs, last + 500 * kMs).foreign)
+      << "silent exactly the takeover time: still the owner";
+  const ArrivalVerdict v = tracker.OnReading(Writer(2), 1, 5005 * kMs, last + 501 * kMs);
+  EXPECT_FALSE(v.foreign);
+  EXPECT_TRUE(v.writer_changed);
+  // Writer 2 owns it now; writer 3 is foreign until writer 2 leaves DDS, then takes over at once.
+  EXPECT_TRUE(tracker.OnReading(Writer(3), 0, 6000 * kMs, last + 502 * kMs).foreign);
+  tracker.WriterGone(Writer(1));  // not the owner: changes nothing
+  EXPECT_TRUE(tracker.OnReading(Writer(3), 0, 6000 * kMs, last + 503 * kMs).foreign);
+  tracker.WriterGone(Writer(2));
+  const ArrivalVerdict w = tracker.OnReading(Writer(3), 1, 6005 * kMs, last + 504 * kMs);
+  EXPECT_FALSE(w.foreign);
+  EXPECT_TRUE(w.writer_changed);
+  EXPECT_EQ(tracker.counters().writer_changes, 2u);
+  EXPECT_EQ(tracker.counters().foreign_readings, 3u);
+}
+
 TEST(DeviceTracker, NewWriterWhoseClockWentBackResets) {
   DeviceTracker tracker;
   Feed(&tracker, Writer(1), 0, 100, 1000 * kMs);

@@ -2,7 +2,10 @@
 // outputs follow a sample.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <string>
+#include <vector>
 
 #include "imupos/runtime/output_policy.hpp"
 #include "imupos/runtime/sample_queue.hpp"
@@ -10,9 +13,10 @@
 namespace imupos::runtime {
 namespace {
 
-QueuedSample Entry(std::uint64_t seq) {
+// A reading of its own device (no fair share binds), or of the device given.
+QueuedSample Entry(std::uint64_t seq, const char* device = nullptr) {
   QueuedSample e;
-  e.device = DeviceKey::From("d");
+  e.device = DeviceKey::From(device != nullptr ? std::string(device) : "d" + std::to_string(seq));
   e.seq = seq;
   return e;
 }
@@ -21,6 +25,7 @@ TEST(SampleQueue, KeepsOrderAndCountsOverflow) {
   SampleQueue q(4);
   for (std::uint64_t i = 0; i < 6; ++i) q.Push(Entry(i));
   EXPECT_EQ(q.overflow_count(), 2u);
+  EXPECT_EQ(q.share_drops(), 0u) << "the ring was full";
   EXPECT_EQ(q.high_water(), 4u);
   std::vector<QueuedSample> out(3);
   const auto now = std::chrono::steady_clock::now();
@@ -34,8 +39,19 @@ TEST(SampleQueue, KeepsOrderAndCountsOverflow) {
   ASSERT_EQ(q.PopUntil(&out, now), 3u);
   EXPECT_EQ(out[0].seq, 3u);
   EXPECT_EQ(out[1].seq, 10u);
-  ASSERT_EQ(q.PopUntil(&out, now), 1u);
+  // Then the last reading, and the drops of d4, d5 and d10 (devices that sent nothing since),
+  // each on its own, as room in out allows.
+  out.resize(8);
+  ASSERT_EQ(q.PopUntil(&out, now), 4u);
   EXPECT_EQ(out[0].seq, 12u);
+  std::vector<std::string> dropped;
+  for (std::size_t k = 1; k < 4; ++k) {
+    EXPECT_TRUE(out[k].drops_only);
+    EXPECT_EQ(out[k].dropped_before, 1u);
+    dropped.emplace_back(out[k].device.view());
+  }
+  std::sort(dropped.begin(), dropped.end());
+  EXPECT_EQ(dropped, (std::vector<std::string>{"d10", "d4", "d5"}));
   EXPECT_EQ(q.PopUntil(&out, now), 0u);
 }
 
@@ -75,6 +91,49 @@ TEST(OutputPolicy, EverySampleOrDecimated) {
   change.bias_updated = true;
   const OutputDecision d = fresh.Decide(change, 1);
   EXPECT_TRUE(d.pose && d.bias && d.stillness);
+}
+
+TEST(SampleQueue, OneDevicesBurstIsDroppedOnThatDeviceWhileTheOthersGetIn) {
+  // One device bursting once overflowed the shared queue: the other devices lost readings and
+  // one reported x = 29.8 m with valid true.
+  SampleQueue q(100, 8);
+  // Alone, the burster may hold half the ring: the other half stays for a device with none queued.
+  for (std::uint64_t i = 0; i < 80; ++i) q.Push(Entry(i, "burst"));
+  EXPECT_EQ(q.overflow_count(), 30u);
+  EXPECT_EQ(q.share_drops(), 30u) << "dropped for its share, the ring had room";
+  // A calm device's readings get in while the burster is held to its share (now 100/3).
+  for (std::uint64_t i = 0; i < 10; ++i) EXPECT_TRUE(q.Push(Entry(1000 + i, "calm")));
+  EXPECT_FALSE(q.Push(Entry(80, "burst")));
+  // The worker drains: the burster's next queued reading carries the 31 dropped before it.
+  std::vector<QueuedSample> out(200);
+  const auto now = std::chrono::steady_clock::now();
+  out.resize(60);
+  ASSERT_EQ(q.PopUntil(&out, now), 60u);  // no room left in out for the drops: they wait
+  for (std::size_t i = 0; i < 60; ++i) EXPECT_EQ(out[i].dropped_before, 0u);
+  EXPECT_TRUE(q.Push(Entry(81, "burst")));
+  out.resize(200);
+  ASSERT_EQ(q.PopUntil(&out, now), 1u);
+  EXPECT_EQ(out[0].seq, 81u);
+  EXPECT_EQ(out[0].dropped_before, 31u) << "handed over with its next reading";
+  EXPECT_EQ(q.overflow_count(), 31u);
+  // Drops at the end of a burst, with no later reading, go out on their own.
+  for (std::uint64_t i = 0; i < 60; ++i) q.Push(Entry(100 + i, "burst"));
+  ASSERT_EQ(q.PopUntil(&out, now), 51u);
+  EXPECT_FALSE(out[49].drops_only);
+  EXPECT_TRUE(out[50].drops_only);
+  EXPECT_EQ(out[50].device.view(), "burst");
+  EXPECT_EQ(out[50].dropped_before, 10u);
+}
+
+TEST(SampleQueue, AWriterGoneMarkerPassesWithoutAShare) {
+  SampleQueue q(4, 1);
+  QueuedSample marker;
+  marker.writer_gone = true;
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(q.Push(marker));
+  EXPECT_FALSE(q.Push(marker)) << "only a full ring drops it";
+  std::vector<QueuedSample> out(8);
+  EXPECT_EQ(q.PopUntil(&out, std::chrono::steady_clock::now()), 4u);
+  EXPECT_TRUE(out[3].writer_gone);
 }
 
 }  // namespace

@@ -20,9 +20,13 @@ struct ServiceConfig {
   // loopback or loopback_udp (imupos::dds::kDdsProfile*), or one of the file's own.
   std::string dds_profile = "network";
   std::int32_t max_devices = 64;
+  // Hand-over queue entries (readings) between the DDS threads and the worker.
+  std::int32_t queue_capacity = 16384;
   // Memory one device's estimator may hold (MiB): caps 1024 devices at 1 GiB.
   double device_memory_mb = 1.0;
-  double stale_after_s = 2.0;      // a device silent this long is reported stale
+  double stale_after_s = 2.0;  // a device silent this long is reported stale
+  // A second writer's readings are refused while the device's owner sent within this long.
+  double writer_takeover_s = 2.0;
   double release_after_s = 30.0;   // ... and this long is released (estimator freed)
   double pose_rate_hz = 0.0;       // 0: a pose for every accepted sample; else decimated
   double status_period_s = 1.0;    // status topic period

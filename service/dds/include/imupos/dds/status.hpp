@@ -25,6 +25,10 @@ struct StreamCounters {
   std::uint64_t writer_changes = 0;    // a new writer took over the device (publisher restart)
   std::uint64_t resets = 0;  // ... with its clock not after the last accepted reading: the
                              // estimator started over
+  // Readings of a second writer while the owner was sending: refused (service.writer_takeover_s).
+  std::uint64_t foreign_readings = 0;
+  // Readings of this device dropped by the service's own hand-over queue (also in seq_missing).
+  std::uint64_t queue_dropped = 0;
 };
 
 // One device held by the service. Counts since the device was first seen.
@@ -50,10 +54,12 @@ struct ServiceStatus {
   std::uint32_t devices_stale = 0;
   std::uint64_t devices_created = 0;
   std::uint64_t devices_released = 0;
+  std::uint64_t devices_evicted = 0;  // on probation and silent, for a newcomer (slots all held)
   std::uint64_t devices_refused = 0;  // distinct ids refused (max_devices reached)
   std::uint64_t samples_refused = 0;  // readings of refused devices
   std::uint64_t samples_bad_device_id = 0;
   std::uint64_t samples_queue_overflow = 0;
+  std::uint64_t samples_queue_share_dropped = 0;  // of it: a device over its fair share
   std::uint32_t queue_capacity = 0;
   std::uint32_t queue_high_water = 0;
   std::uint64_t dds_samples_lost = 0;      // SampleLostStatus of the input readers

@@ -2,8 +2,12 @@
 // in [0, max_devices) under which the caller keeps what it owns per device (its estimator, its
 // output messages). Readings of further devices are refused and counted; a device silent for
 // stale_after_ns is marked stale and one silent for release_after_ns is released (its slot freed
-// for another device). Pure: no DDS, no clock (every time is passed in), no logging. Admit
-// allocates only when a device is created or refused for the first time; Sweep never allocates.
+// for another device). When all slots are held, a device on probation (fewer than
+// kEstablishedReadings readings: a flood of ids sends one or a few each) that has been silent for
+// stale_after_ns is evicted for the newcomer; established devices keep their slots until
+// released, so a flood of new ids cannot starve the devices the service knows. Pure: no DDS, no
+// clock (every time is passed in), no logging. Admit allocates only when a device is created or
+// refused for the first time; Sweep never allocates.
 #pragma once
 
 #include <cstddef>
@@ -12,6 +16,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "imupos/core/ring_buffer.hpp"
 #include "imupos/runtime/device_key.hpp"
 #include "imupos/runtime/device_tracker.hpp"
 
@@ -19,12 +24,16 @@ namespace imupos::runtime {
 
 struct DeviceRegistryConfig {
   std::size_t max_devices = 64;
-  std::int64_t stale_after_ns = 0;    // silence (service clock) after which a device is stale
-  std::int64_t release_after_ns = 0;  // silence after which it is released
+  std::int64_t stale_after_ns = 0;      // silence (service clock) after which a device is stale
+  std::int64_t release_after_ns = 0;    // silence after which it is released
+  std::int64_t writer_takeover_ns = 0;  // DeviceTracker's takeover_after_ns
 };
 
 // Distinct refused device ids remembered (for the distinct count); beyond it only samples count.
 constexpr std::size_t kMaxRefusedTracked = 4096;
+// Readings after which a device is established and no longer evicted for a newcomer (0.1 s at
+// 1 kHz, 1 s at 100 Hz).
+constexpr std::uint64_t kEstablishedReadings = 100;
 
 enum class Admission : std::uint8_t {
   kKnown,         // held already
@@ -34,17 +43,12 @@ enum class Admission : std::uint8_t {
   kBadId,         // an empty device id: the reading is counted and dropped
 };
 
-struct Admitted {
-  Admission admission = Admission::kBadId;
-  std::size_t slot = 0;              // kKnown and kCreated: the device's slot
-  DeviceTracker* tracker = nullptr;  // kKnown and kCreated: valid until the device is released
-};
-
 // A device that Sweep found silent.
 struct SilenceEvent {
   enum class Kind : std::uint8_t {
     kStale,     // newly stale (once per silence)
     kReleased,  // forgotten: its slot is free again, the caller lets go of what it kept there
+    kEvicted,   // the same, on probation and silent, for a newcomer when all slots were held
   };
   Kind kind = Kind::kStale;
   DeviceKey key;
@@ -53,17 +57,37 @@ struct SilenceEvent {
   StreamCounters counters;  // the device's stream counts (the last ones, when released)
 };
 
+struct Admitted {
+  Admission admission = Admission::kBadId;
+  std::size_t slot = 0;              // kKnown and kCreated: the device's slot
+  DeviceTracker* tracker = nullptr;  // kKnown and kCreated: valid until the device is released
+  // kCreated only: a device on probation was evicted to make room (the caller lets go of what it
+  // kept in evicted_event.slot first: the newcomer takes that slot).
+  bool evicted = false;
+  SilenceEvent evicted_event;
+};
+
 class DeviceRegistry {
  public:
   // Allocates for max_devices devices up front.
   explicit DeviceRegistry(const DeviceRegistryConfig& config);
 
-  // The device of a reading (then, when held, tracker->OnReading with that reading).
-  Admitted Admit(const DeviceKey& key);
+  // The device of a reading arriving at now_ns (service clock; then, when held,
+  // tracker->OnReading with that reading).
+  Admitted Admit(const DeviceKey& key, std::int64_t now_ns);
 
   // Marks stale and releases by silence at now_ns (service clock). The events, in the order
   // found, stay valid until the next call.
   const std::vector<SilenceEvent>& Sweep(std::int64_t now_ns);
+  // The tracker of a device held, or nullptr; creates nothing.
+  DeviceTracker* Find(const DeviceKey& key) noexcept {
+    const auto it = devices_.find(key);
+    return it != devices_.end() ? &it->second.tracker : nullptr;
+  }
+  // A writer left DDS: every device it owned may be taken over by the next writer at once.
+  void WriterGone(const WriterId& writer) noexcept {
+    for (auto& [key, entry] : devices_) entry.tracker.WriterGone(writer);
+  }
 
   // f(const DeviceKey&, std::size_t slot, const DeviceTracker&) for every device held, in no
   // particular order.
@@ -76,6 +100,7 @@ class DeviceRegistry {
   std::size_t size() const noexcept { return devices_.size(); }
   std::uint64_t devices_created() const noexcept { return devices_created_; }
   std::uint64_t devices_released() const noexcept { return devices_released_; }
+  std::uint64_t devices_evicted() const noexcept { return devices_evicted_; }
   std::uint64_t devices_refused() const noexcept { return refused_.size(); }
   std::uint64_t samples_refused() const noexcept { return samples_refused_; }
   std::uint64_t samples_bad_device_id() const noexcept { return samples_bad_device_id_; }
@@ -88,6 +113,8 @@ class DeviceRegistry {
 
   Admitted Refuse(const DeviceKey& key);
   std::size_t TakeSlot() noexcept;
+  // A device on probation silent for stale_after_ns, forgotten; false when there is none.
+  bool EvictOnProbation(std::int64_t now_ns, SilenceEvent* evicted);
 
   DeviceRegistryConfig config_;
   std::unordered_map<DeviceKey, Entry, DeviceKeyHash> devices_;
@@ -95,8 +122,10 @@ class DeviceRegistry {
   std::vector<std::size_t> free_slots_;  // released slots, reused first
   std::size_t next_slot_ = 0;            // slots below it have been used
   std::vector<SilenceEvent> events_;
+  core::RingBuffer<DeviceKey> probation_;  // devices in creation order, not yet known established
   std::uint64_t devices_created_ = 0;
   std::uint64_t devices_released_ = 0;
+  std::uint64_t devices_evicted_ = 0;
   std::uint64_t samples_refused_ = 0;
   std::uint64_t samples_bad_device_id_ = 0;
 };

@@ -25,10 +25,17 @@ struct ArrivalVerdict {
   bool reset = false;
   std::uint64_t missing = 0;  // readings skipped right before this one (0: none)
   bool out_of_order = false;  // seq not above the last one of this writer (repeated or late)
+  // Not from the device's owner, which is still sending: refused, counted, nothing else changed.
+  bool foreign = false;
 };
 
 class DeviceTracker {
  public:
+  // takeover_after_ns: another writer's readings are refused while the owner sent within this
+  // long (service.writer_takeover_s); 0 lets any new writer take over at once.
+  explicit DeviceTracker(std::int64_t takeover_after_ns = 0) noexcept
+      : takeover_after_ns_(takeover_after_ns) {}
+
   // Every reading of the device, in arrival order, before it reaches the estimator.
   // received_ns: the service clock when it arrived; t_ns: the reading's device time.
   ArrivalVerdict OnReading(const WriterId& writer, std::uint64_t seq, std::int64_t t_ns,
@@ -38,19 +45,29 @@ class DeviceTracker {
   // Marks the device stale once silent for longer than stale_after_ns (service clock); true on
   // the reading-less call that does so, false otherwise.
   bool MarkStaleIfSilent(std::int64_t now_ns, std::int64_t stale_after_ns) noexcept;
+  // Readings of the device the service's queue dropped before the one just seen.
+  void OnQueueDrops(std::uint32_t count) noexcept { counters_.queue_dropped += count; }
+  // The writer left DDS: when it owns the device, the next writer takes over at once.
+  void WriterGone(const WriterId& writer) noexcept {
+    if (have_writer_ && writer == writer_) owner_gone_ = true;
+  }
 
   std::int64_t silent_ns(std::int64_t now_ns) const noexcept { return now_ns - last_received_ns_; }
   bool stale() const noexcept { return stale_; }
   std::int64_t last_t_ns() const noexcept { return last_t_ns_; }
   std::int64_t last_received_ns() const noexcept { return last_received_ns_; }
   const StreamCounters& counters() const noexcept { return counters_; }
+  // Readings taken from the owner since the device was first seen (foreign ones not counted).
+  std::uint64_t readings() const noexcept { return readings_; }
 
  private:
   void TakeOver(std::int64_t t_ns, ArrivalVerdict* verdict) noexcept;
   void Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcept;
 
+  std::int64_t takeover_after_ns_ = 0;
   bool have_writer_ = false;
   WriterId writer_{};
+  bool owner_gone_ = false;  // the owner's writer left DDS
   bool have_seq_ = false;
   std::uint64_t last_seq_ = 0;
   bool have_accepted_ = false;
@@ -58,6 +75,7 @@ class DeviceTracker {
   std::int64_t last_t_ns_ = 0;
   std::int64_t last_received_ns_ = 0;
   bool stale_ = false;
+  std::uint64_t readings_ = 0;
   StreamCounters counters_;
 };
 

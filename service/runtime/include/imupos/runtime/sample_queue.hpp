@@ -1,6 +1,14 @@
 // The hand-over between Fast DDS's receive threads and the service's worker: a bounded ring of
 // preallocated entries. Push never blocks and never allocates: when the ring is full the sample
 // is dropped and counted (the worker also sees the hole as a sequence gap of that device).
+//
+// Fair under overload: a device may hold at most an equal share of the ring, capacity / (the
+// devices with readings queued, itself included, plus one), so that one device's burst is dropped
+// on that device while the others keep their readings, and a share is always left for a device
+// with nothing queued yet (a burster alone holds at most half the ring). Devices are
+// told apart by a hash of their id into fixed buckets (several per max_devices); two devices that
+// share a bucket share its share. The readings dropped for a device are handed to the worker with
+// its next queued reading (QueuedSample::dropped_before), so that they count on that device.
 #pragma once
 
 #include <atomic>
@@ -23,11 +31,20 @@ struct QueuedSample {
   std::uint64_t seq = 0;
   core::ImuSample sample;
   std::int64_t received_ns = 0;  // steady clock when the listener took it
+  // Not a reading: `writer` left DDS (its reader side was unmatched); the devices it owned may be
+  // taken over by another writer at once.
+  bool writer_gone = false;
+  // Set by the queue: this device's readings it dropped since the last one it queued. With
+  // drops_only the entry carries no reading, only these drops (the device sent nothing since).
+  std::uint32_t dropped_before = 0;
+  bool drops_only = false;
+  std::uint32_t bucket = 0;  // the queue's fair-share bucket of the device
 };
 
 class SampleQueue {
  public:
-  explicit SampleQueue(std::size_t capacity);
+  // devices: how many the service holds (service.max_devices): the buckets for the fair share.
+  explicit SampleQueue(std::size_t capacity, std::size_t devices = 64);
 
   // From any thread. Returns false (and counts an overflow) when full.
   bool Push(const QueuedSample& entry) noexcept;
@@ -45,14 +62,30 @@ class SampleQueue {
   }
   std::size_t capacity() const noexcept { return ring_.capacity(); }
   std::size_t high_water() const noexcept { return high_water_.load(std::memory_order_relaxed); }
+  // Of overflow_count(): the drops because a device was over its share (the ring not full).
+  std::uint64_t share_drops() const noexcept {
+    return share_drops_.load(std::memory_order_relaxed);
+  }
 
  private:
+  struct Bucket {
+    std::uint32_t queued = 0;         // readings of its devices in the ring
+    std::uint32_t pending_drops = 0;  // dropped for pending_device, not yet handed over
+    DeviceKey pending_device;
+  };
+  // Under mutex_: whether this entry is queued (false: dropped and counted).
+  bool Admit(QueuedSample& entry) noexcept;
+
   core::RingBuffer<QueuedSample> ring_;  // oldest first: the next to pop is front()
+  std::vector<Bucket> buckets_;
+  std::size_t active_buckets_ = 0;      // buckets with readings queued
+  std::vector<std::uint32_t> pending_;  // buckets that may hold drops not yet handed over
   bool woken_ = false;
   std::mutex mutex_;
   std::condition_variable ready_;
   std::atomic<std::uint64_t> overflow_{0};
   std::atomic<std::size_t> high_water_{0};
+  std::atomic<std::uint64_t> share_drops_{0};
 };
 
 }  // namespace imupos::runtime

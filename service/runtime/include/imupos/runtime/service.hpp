@@ -26,9 +26,6 @@ class ConfigConflict : public std::runtime_error {
 
 struct ServiceOptions {
   std::string service_id = "imupos";  // key of imupos/status
-  // Hand-over queue entries: 16384 samples are 0.25 s of 64 devices at 1 kHz, far more than the
-  // worker ever lags behind in steady state; a longer stall is reported as overflow.
-  std::size_t queue_capacity = 16384;
 };
 
 class Service {
