@@ -10,6 +10,8 @@
 #                integration)
 #   docker       the image, the compose file and its topology without a Docker engine (label
 #                docker)
+#   fuzz         libFuzzer targets (IMUPOS_FUZZ, clang only; tests/fuzz/run.sh, docs/fuzzing.md):
+#                their seeds and saved regressions replayed (label fuzz)
 # tests/support is shared by the DDS tiers and bench/ (DDS profile, domains, child processes,
 # the loopback guard).
 find_package(GTest REQUIRED)
@@ -18,8 +20,12 @@ add_subdirectory(support)
 add_subdirectory(unit)
 add_subdirectory(scenario)
 add_subdirectory(recordings)
+add_subdirectory(offline)
 if(IMUPOS_BUILD_DDS)
   add_subdirectory(integration)
   add_subdirectory(clients)
   add_subdirectory(docker)
+endif()
+if(IMUPOS_FUZZ)
+  add_subdirectory(fuzz)
 endif()

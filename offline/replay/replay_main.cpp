@@ -1,12 +1,16 @@
 // imupos-replay: runs the per-device estimator over a recorded IMU.csv and writes the causal
-// trajectory, one row per accepted sample: exactly what the service would publish live.
+// trajectory, one row per accepted sample: exactly what the service would publish live. It
+// streams (a row read, the estimator stepped, the trajectory row written): its memory does not
+// grow with the recording.
 //
 // Exit codes: 0 done; 1 input/output file problem; 2 usage or configuration error.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
-#include <vector>
+#include <system_error>
 
 #include "imupos/cli/program.hpp"
 #include "imupos/config/config.hpp"
@@ -82,63 +86,121 @@ bool LoadConfig(const std::string& path, config::Config* cfg) {
   return true;
 }
 
-// The estimator's outputs for every accepted sample, and how long the estimator took.
-struct Estimated {
-  struct Output {
-    core::PoseEstimate pose;
-    core::StillnessInfo still;
-  };
-  std::vector<Output> outputs;
-  double elapsed_s = 0.0;
-};
-
-// Estimates first (timed on its own), writing comes after: the speed figure is the estimator's.
-Estimated Estimate(const std::vector<core::ImuSample>& samples, core::DeviceEstimator* estimator) {
-  Estimated e;
-  e.outputs.reserve(samples.size());
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& s : samples) {
-    if (estimator->Step(s).accepted())
-      e.outputs.push_back({estimator->pose(), estimator->stillness()});
+// The rests of the trajectory, found row by row as it is written: a rest starts at the first
+// row in the still state and ends at the last. Their text for the summary is spooled to a
+// temporary file (kept in memory only when none can be made), so a recording with very many rests
+// needs no more memory than one with few.
+class Rests {
+ public:
+  Rests() : spool_(std::tmpfile()) {}
+  ~Rests() {
+    if (spool_ != nullptr) std::fclose(spool_);
   }
-  e.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return e;
-}
+  Rests(const Rests&) = delete;
+  Rests& operator=(const Rests&) = delete;
 
-struct Period {
-  double start_s, end_s;
+  void Add(double t_s, bool still) {
+    if (still && !in_rest_) start_s_ = t_s;
+    if (still) end_s_ = t_s;
+    if (!still && in_rest_) Emit();
+    in_rest_ = still;
+  }
+  // Ends the last rest, when the trajectory ends in one.
+  void Finish() {
+    if (in_rest_) Emit();
+    in_rest_ = false;
+  }
+  std::size_t count() const { return count_; }
+  // " start-end" for every rest, in order.
+  void Print(std::FILE* to) const {
+    if (spool_ == nullptr) {
+      std::fputs(text_.c_str(), to);
+      return;
+    }
+    std::rewind(spool_);
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, spool_)) > 0;)
+      std::fwrite(buf, 1, n, to);
+  }
+
+ private:
+  void Emit() {
+    char text[64];
+    std::snprintf(text, sizeof text, " %.2f-%.2f", start_s_, end_s_);
+    if (spool_ != nullptr) {
+      std::fputs(text, spool_);
+    } else {
+      text_ += text;
+    }
+    ++count_;
+  }
+  std::FILE* spool_;
+  std::string text_;
+  std::size_t count_ = 0;
+  bool in_rest_ = false;
+  double start_s_ = 0.0, end_s_ = 0.0;
 };
 
-// Writes TRAJ.csv and finds the rests on the way; false (after saying why) on a file error.
-bool WriteTrajectory(const std::string& path, const Estimated& estimated,
-                     std::vector<Period>* rests) {
-  csv::TrajWriter out(csv::TrajColumns::kAll);
-  if (!out.Open(path)) {
-    std::cerr << "imupos-replay: " << path << ": cannot open for writing\n";
+// What the summary reports of a replay.
+struct Replayed {
+  std::size_t samples = 0;  // rows read
+  std::int64_t first_t_ns = 0, last_t_ns = 0;
+  double estimator_s = 0.0;  // the time spent in DeviceEstimator::Step
+};
+
+// Reads IMU.csv a row at a time, steps the estimator and writes each accepted sample's row of
+// TRAJ.csv at once: nothing is kept of the rows, so the memory needed is the same whatever the
+// file's length. False (after saying why) on a file error; a TRAJ.csv cut short by a bad input row
+// is removed.
+bool Replay(const std::string& input, const std::string& output, core::DeviceEstimator* estimator,
+            Rests* rests, Replayed* replayed) {
+  csv::ImuCsvReader in;
+  std::string err;
+  if (!in.Open(input, &err)) {
+    std::cerr << "imupos-replay: " << err << "\n";
     return false;
   }
-  bool in_rest = false;
-  for (const auto& o : estimated.outputs) {
-    const csv::TrajRow row = csv::ToTrajRow(o.pose, o.still);
-    out.Write(row);
-    const bool rest_now = o.still.state == core::MotionState::kStill;
-    if (rest_now && !in_rest) rests->push_back({row.t_s, row.t_s});
-    if (rest_now) rests->back().end_s = row.t_s;
-    in_rest = rest_now;
+  csv::TrajWriter out(csv::TrajColumns::kAll);
+  if (!out.Open(output)) {
+    std::cerr << "imupos-replay: " << output << ": cannot open for writing\n";
+    return false;
   }
+  using Clock = std::chrono::steady_clock;
+  Clock::duration in_step{0};
+  core::ImuSample s;
+  while (in.Next(&s)) {
+    if (replayed->samples == 0) replayed->first_t_ns = s.t_ns;
+    replayed->last_t_ns = s.t_ns;
+    ++replayed->samples;
+    const auto t0 = Clock::now();
+    const bool accepted = estimator->Step(s).accepted();
+    in_step += Clock::now() - t0;
+    if (!accepted) continue;
+    const csv::TrajRow row = csv::ToTrajRow(estimator->pose(), estimator->stillness());
+    out.Write(row);
+    rests->Add(row.t_s, estimator->stillness().state == core::MotionState::kStill);
+  }
+  replayed->estimator_s = std::chrono::duration<double>(in_step).count();
+  if (!in.ok()) {
+    std::cerr << "imupos-replay: " << in.error() << "\n";
+    out.Close();
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(output, ec)) std::filesystem::remove(output, ec);
+    return false;
+  }
+  rests->Finish();
   if (!out.Close()) {
-    std::cerr << "imupos-replay: " << path << ": write failed\n";
+    std::cerr << "imupos-replay: " << output << ": write failed\n";
     return false;
   }
   return true;
 }
 
 // The summary on stderr: samples accepted and rejected by reason, gaps, rests, speed.
-void PrintSummary(const std::string& input, const std::vector<core::ImuSample>& samples,
-                  const core::SampleCounters& c, const std::vector<Period>& rests,
-                  double elapsed_s) {
+void PrintSummary(const std::string& input, const Replayed& replayed, const core::SampleCounters& c,
+                  const Rests& rests) {
   std::fprintf(stderr, "imupos-replay: %s\n", input.c_str());
-  std::fprintf(stderr, "  samples read      %zu\n", samples.size());
+  std::fprintf(stderr, "  samples read      %zu\n", replayed.samples);
   std::fprintf(stderr, "  accepted          %llu\n", static_cast<unsigned long long>(c.accepted));
   std::fprintf(stderr, "  rejected          %llu\n",
                static_cast<unsigned long long>(c.rejected_total()));
@@ -149,15 +211,22 @@ void PrintSummary(const std::string& input, const std::vector<core::ImuSample>& 
   std::fprintf(stderr, "  gaps              %llu (re-alignments %llu)\n",
                static_cast<unsigned long long>(c.gaps),
                static_cast<unsigned long long>(c.realignments));
-  std::fprintf(stderr, "  rests found       %zu:", rests.size());
-  for (const auto& r : rests) std::fprintf(stderr, " %.2f-%.2f", r.start_s, r.end_s);
+  std::fprintf(stderr, "  rests found       %zu:", rests.count());
+  rests.Print(stderr);
   std::fprintf(stderr, "\n");
   const double span_s =
-      samples.size() > 1 ? core::NsToS(samples.back().t_ns - samples.front().t_ns) : 0.0;
-  std::fprintf(stderr,
-               "  estimator time    %.3f s for %.1f s of data (%.0fx real time, %.2f us/sample)\n",
-               elapsed_s, span_s, elapsed_s > 0 ? span_s / elapsed_s : 0.0,
-               samples.empty() ? 0.0 : 1e6 * elapsed_s / static_cast<double>(samples.size()));
+      replayed.samples > 1 ? core::NsToS(replayed.last_t_ns - replayed.first_t_ns) : 0.0;
+  const double elapsed_s = replayed.estimator_s;
+  std::fprintf(
+      stderr, "  estimator time    %.3f s for %.1f s of data (%.0fx real time, %.2f us/sample)\n",
+      elapsed_s, span_s, elapsed_s > 0 ? span_s / elapsed_s : 0.0,
+      replayed.samples == 0 ? 0.0 : 1e6 * elapsed_s / static_cast<double>(replayed.samples));
+}
+
+// Whether the two paths name one existing file (writing the output would destroy the input).
+bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
 }
 
 int Run(const Args& args) {
@@ -167,17 +236,16 @@ int Run(const Args& args) {
     std::cout << config::ToYaml(cfg);
     if (args.input.empty()) return cli::kExitOk;
   }
-  std::vector<core::ImuSample> samples;
-  std::string err;
-  if (!csv::ReadImuCsv(args.input, &samples, &err)) {
-    std::cerr << "imupos-replay: " << err << "\n";
-    return kExitFile;
+  if (SameFile(args.input, args.output)) {
+    std::cerr << "imupos-replay: --input and --output name the same file, " << args.input
+              << ": it would be overwritten while read\n";
+    return kExitConfig;
   }
   core::DeviceEstimator estimator(cfg.estimator);
-  const Estimated estimated = Estimate(samples, &estimator);
-  std::vector<Period> rests;
-  if (!WriteTrajectory(args.output, estimated, &rests)) return kExitFile;
-  PrintSummary(args.input, samples, estimator.counters(), rests, estimated.elapsed_s);
+  Rests rests;
+  Replayed replayed;
+  if (!Replay(args.input, args.output, &estimator, &rests, &replayed)) return kExitFile;
+  PrintSummary(args.input, replayed, estimator.counters(), rests);
   const core::StillnessInfo& still = estimator.stillness();
   if (still.threshold_raised) {
     std::fprintf(stderr,

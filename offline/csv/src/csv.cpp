@@ -1,5 +1,6 @@
 #include "imupos/csv/csv.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <fstream>
 #include <limits>
 #include <ostream>
-#include <sstream>
 
 #include "imupos/core/conventions.hpp"
 
@@ -23,12 +23,16 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+bool IsBlank(const std::string& s) { return s.find_first_not_of(" \t\r\n") == std::string::npos; }
+
+// The cells between commas, each trimmed: a line with n commas has n + 1 cells.
 std::vector<std::string> Split(const std::string& line) {
   std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  std::size_t begin = 0;
+  for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1) {
+    cells.push_back(Trim(line.substr(begin, comma - begin)));
+  }
+  cells.push_back(Trim(line.substr(begin)));
   return cells;
 }
 
@@ -66,44 +70,178 @@ std::string Quote(const std::string& cell) {
   return out;
 }
 
-// Lines ended by LF, CR LF or a lone CR (old Mac files), one at a time; ended() says whether
-// the last line read had a line end (a file cut mid-line has none).
+// Lines ended by LF, CR LF or a lone CR (old Mac files), one at a time, read through a buffer
+// of its own: a line is held once, and one longer than kMaxLineLength is not held at all
+// (too_long()). ended() says whether the last line read had a line end (a file cut mid-line has
+// none).
 class LineReader {
  public:
-  explicit LineReader(std::istream& in) : in_(in) {}
+  explicit LineReader(std::istream& in) : in_(in), buf_(std::size_t{1} << 16) {}
   bool Next(std::string* line) {
-    if (piece_ >= pieces_.size() && !Fill()) return false;
-    *line = std::move(pieces_[piece_]);
-    ++piece_;
-    // Every piece but the last was ended by a lone CR.
-    ended_ = piece_ < pieces_.size() || last_ended_;
-    return true;
+    line->clear();
+    too_long_ = false;
+    bool any = false;  // a character of this line was read
+    for (;;) {
+      if (pos_ == len_ && !Fill()) {
+        ended_ = false;
+        return any;
+      }
+      if (skip_lf_) {  // the LF of a CR LF
+        skip_lf_ = false;
+        if (buf_[pos_] == '\n') {
+          ++pos_;
+          continue;
+        }
+      }
+      const char* begin = buf_.data() + pos_;
+      const char* end = buf_.data() + len_;
+      const char* stop = std::find_if(begin, end, [](char c) { return c == '\n' || c == '\r'; });
+      const auto n = static_cast<std::size_t>(stop - begin);
+      if (line->size() + n > kMaxLineLength) {
+        too_long_ = true;
+        ended_ = false;
+        return true;
+      }
+      line->append(begin, n);
+      pos_ += n;
+      any = any || n > 0;
+      if (stop != end) {
+        skip_lf_ = *stop == '\r';
+        ++pos_;
+        ended_ = true;
+        return true;
+      }
+    }
   }
   bool ended() const { return ended_; }
+  bool too_long() const { return too_long_; }
 
  private:
   bool Fill() {
-    std::string text;
-    if (!std::getline(in_, text)) return false;
-    last_ended_ = !in_.eof();                    // getline stopped at an LF
-    if (!text.empty() && text.back() == '\r') {  // CR LF, or a CR at the very end
-      text.pop_back();
-      last_ended_ = true;
-    }
-    pieces_.clear();
-    piece_ = 0;
-    std::size_t begin = 0;
-    for (std::size_t cr; (cr = text.find('\r', begin)) != std::string::npos; begin = cr + 1) {
-      pieces_.push_back(text.substr(begin, cr - begin));
-    }
-    pieces_.push_back(text.substr(begin));
-    return true;
+    in_.read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    len_ = static_cast<std::size_t>(in_.gcount());
+    pos_ = 0;
+    return len_ > 0;
   }
   std::istream& in_;
-  std::vector<std::string> pieces_;
-  std::size_t piece_ = 0;
-  bool last_ended_ = true;
+  std::vector<char> buf_;
+  std::size_t pos_ = 0, len_ = 0;
+  bool skip_lf_ = false;
   bool ended_ = true;
+  bool too_long_ = false;
+};
+
+// The rows of a numeric CSV one at a time, with every rule of ReadNumericCsv: the one reader
+// under ReadNumericCsv, ReadTrajCsv, ImuCsvReader and ReadImuCsv. Neither copied nor moved (the
+// line reader holds the stream).
+class NumericRows {
+ public:
+  NumericRows() = default;
+  NumericRows(const NumericRows&) = delete;
+  NumericRows& operator=(const NumericRows&) = delete;
+
+  // Opens the file and reads the header; false (error() says why) on failure.
+  bool Open(const std::string& path, const std::vector<std::string>& required_columns) {
+    path_ = path;
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      return Fail(path + ": is a directory, not a CSV file");
+    in_.open(path, std::ios::binary);
+    if (!in_) return Fail(path + ": cannot open for reading");
+    std::string line;
+    bool found = false;
+    while (lines_.Next(&line)) {
+      ++line_no_;
+      if (lines_.too_long()) return TooLong();
+      if (!IsBlank(line)) {
+        found = true;
+        break;
+      }
+    }
+    if (!found) return Fail(path + ": empty file (a header line is required)");
+    // A UTF-8 byte order mark before the first column name is no part of it.
+    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    header_ = Split(line);
+    std::string missing;
+    for (const auto& col : required_columns) {
+      if (!Column(col)) missing += (missing.empty() ? "" : ", ") + col;
+    }
+    if (!missing.empty()) return Fail(Where(path, line_no_) + "header lacks column(s) " + missing);
+    required_.assign(header_.size(), false);
+    for (const auto& col : required_columns) required_[*Column(col)] = true;
+    open_ = true;
+    return true;
+  }
+
+  // The next row (header().size() cells) into *row: true. False at the end of the file (ok()
+  // stays true) or at the first bad row (ok() false, error() "FILE:LINE: problem"); after false,
+  // false again.
+  bool Next(std::vector<double>* row) {
+    if (!open_ || done_) return false;
+    while (lines_.Next(&line_)) {
+      ++line_no_;
+      if (lines_.too_long()) return TooLong();
+      if (IsBlank(line_)) continue;
+      if (!lines_.ended()) {
+        return Fail(Where(path_, line_no_) +
+                    "the last line has no line end: the file ends mid-line (cut short?)");
+      }
+      const auto cells = Split(line_);
+      const std::size_t width = header_.size();
+      if (cells.size() < width) {
+        return Fail(Where(path_, line_no_) + "expected " + std::to_string(width) +
+                    " cells, found " + std::to_string(cells.size()));
+      }
+      row->resize(width);
+      for (std::size_t i = 0; i < width; ++i) {
+        if (ParseDouble(cells[i], &(*row)[i])) continue;
+        if (!required_[i]) {
+          // Extra columns are ignored: one that is not numeric reads as NaN.
+          (*row)[i] = std::numeric_limits<double>::quiet_NaN();
+          continue;
+        }
+        return Fail(Where(path_, line_no_) + "column " + header_[i] + ": '" + Quote(cells[i]) +
+                    "' is not a number");
+      }
+      return true;
+    }
+    if (in_.bad()) return Fail(Where(path_, line_no_ + 1) + "read error");
+    done_ = true;
+    return false;
+  }
+
+  bool ok() const { return open_ && error_.empty(); }
+  bool at_end() const { return ok() && done_; }
+  const std::string& error() const { return error_; }
+  std::size_t line() const { return line_no_; }
+  const std::vector<std::string>& header() const { return header_; }
+  std::optional<std::size_t> Column(const std::string& name) const {
+    for (std::size_t i = 0; i < header_.size(); ++i) {
+      if (header_[i] == name) return i;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  bool Fail(std::string error) {
+    error_ = std::move(error);
+    done_ = true;
+    return false;
+  }
+  bool TooLong() {
+    return Fail(Where(path_, line_no_) + "a line longer than " + std::to_string(kMaxLineLength) +
+                " characters: no CSV row (a file without line ends?)");
+  }
+  std::string path_;
+  std::ifstream in_;
+  LineReader lines_{in_};
+  std::string line_;  // the current line, its buffer kept from row to row
+  std::vector<std::string> header_;
+  std::vector<bool> required_;
+  std::size_t line_no_ = 0;
+  bool open_ = false;
+  bool done_ = false;
+  std::string error_;
 };
 
 // The pose columns of TRAJ.csv, every file's first twelve.
@@ -129,75 +267,23 @@ std::optional<std::size_t> NumericCsv::Column(const std::string& name) const {
 
 bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& required_columns,
                     NumericCsv* out, std::string* error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    *error = path + ": is a directory, not a CSV file";
+  NumericRows rows;
+  if (!rows.Open(path, required_columns)) {
+    *error = rows.error();
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open for reading";
+  NumericCsv csv;
+  csv.header = rows.header();
+  std::vector<double> row;
+  while (rows.Next(&row)) {
+    csv.rows.push_back(row);
+    csv.line_numbers.push_back(rows.line());
+  }
+  if (!rows.ok()) {
+    *error = rows.error();
     return false;
   }
-  *out = NumericCsv{};
-  LineReader lines(in);
-  std::string line;
-  std::size_t line_no = 0;
-  while (lines.Next(&line)) {
-    ++line_no;
-    if (!Trim(line).empty()) break;
-  }
-  if (Trim(line).empty()) {
-    *error = path + ": empty file (a header line is required)";
-    return false;
-  }
-  // A UTF-8 byte order mark before the first column name is no part of it.
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-  out->header = Split(line);
-  std::string missing;
-  for (const auto& col : required_columns) {
-    if (!out->Column(col)) missing += (missing.empty() ? "" : ", ") + col;
-  }
-  if (!missing.empty()) {
-    *error = Where(path, line_no) + "header lacks column(s) " + missing;
-    return false;
-  }
-  const std::size_t width = out->header.size();
-  std::vector<bool> required(width, false);
-  for (const auto& col : required_columns) required[*out->Column(col)] = true;
-  while (lines.Next(&line)) {
-    ++line_no;
-    if (Trim(line).empty()) continue;
-    if (!lines.ended()) {
-      *error = Where(path, line_no) +
-               "the last line has no line end: the file ends mid-line (cut short?)";
-      return false;
-    }
-    const auto cells = Split(line);
-    if (cells.size() < width) {
-      *error = Where(path, line_no) + "expected " + std::to_string(width) + " cells, found " +
-               std::to_string(cells.size());
-      return false;
-    }
-    std::vector<double> row(width);
-    for (std::size_t i = 0; i < width; ++i) {
-      if (ParseDouble(cells[i], &row[i])) continue;
-      if (!required[i]) {
-        // Extra columns are ignored: one that is not numeric reads as NaN.
-        row[i] = std::numeric_limits<double>::quiet_NaN();
-        continue;
-      }
-      *error = Where(path, line_no) + "column " + out->header[i] + ": '" + Quote(cells[i]) +
-               "' is not a number";
-      return false;
-    }
-    out->rows.push_back(std::move(row));
-    out->line_numbers.push_back(line_no);
-  }
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
+  *out = std::move(csv);
   return true;
 }
 
@@ -206,22 +292,68 @@ std::int64_t SecondsToNs(double t_s) {
   return static_cast<std::int64_t>(std::llround(t_s * 1e9));
 }
 
+struct ImuCsvReader::Impl {
+  NumericRows rows;
+  std::size_t column[7] = {};  // of t_s, ax, ay, az, gx, gy, gz
+  std::vector<double> row;
+  std::uint64_t delivered = 0;
+};
+
+ImuCsvReader::ImuCsvReader() : impl_(std::make_unique<Impl>()) {}
+ImuCsvReader::~ImuCsvReader() = default;
+ImuCsvReader::ImuCsvReader(ImuCsvReader&&) noexcept = default;
+ImuCsvReader& ImuCsvReader::operator=(ImuCsvReader&&) noexcept = default;
+
+bool ImuCsvReader::Open(const std::string& path, std::string* error) {
+  static const std::vector<std::string> kCols = {"t_s", "ax", "ay", "az", "gx", "gy", "gz"};
+  impl_ = std::make_unique<Impl>();
+  if (!impl_->rows.Open(path, kCols)) {
+    if (error != nullptr) *error = impl_->rows.error();
+    return false;
+  }
+  for (std::size_t i = 0; i < 7; ++i) impl_->column[i] = *impl_->rows.Column(kCols[i]);
+  return true;
+}
+
+bool ImuCsvReader::Next(core::ImuSample* sample, std::string* error) {
+  if (!impl_) return false;  // moved from
+  Impl& m = *impl_;
+  if (!m.rows.Next(&m.row)) {
+    if (error != nullptr && !m.rows.error().empty()) *error = m.rows.error();
+    return false;
+  }
+  const std::vector<double>& r = m.row;
+  const std::size_t* c = m.column;
+  *sample = core::ImuSample{};
+  sample->t_ns = SecondsToNs(r[c[0]]);
+  sample->accel_m_s2 = {r[c[1]], r[c[2]], r[c[3]]};
+  sample->gyro_rad_s = {r[c[4]], r[c[5]], r[c[6]]};
+  ++m.delivered;
+  return true;
+}
+
+bool ImuCsvReader::ok() const { return impl_ && impl_->rows.ok(); }
+bool ImuCsvReader::at_end() const { return impl_ && impl_->rows.at_end(); }
+const std::string& ImuCsvReader::error() const {
+  static const std::string kNotOpen = "no file open";
+  if (!impl_ || (impl_->rows.error().empty() && !impl_->rows.ok())) return kNotOpen;
+  return impl_->rows.error();
+}
+std::size_t ImuCsvReader::line() const { return impl_ ? impl_->rows.line() : 0; }
+std::uint64_t ImuCsvReader::rows() const { return impl_ ? impl_->delivered : 0; }
+
 bool ReadImuCsv(const std::string& path, std::vector<core::ImuSample>* samples,
                 std::string* error) {
-  static const std::vector<std::string> kCols = {"t_s", "ax", "ay", "az", "gx", "gy", "gz"};
-  NumericCsv csv;
-  if (!ReadNumericCsv(path, kCols, &csv, error)) return false;
-  std::size_t idx[7];
-  for (std::size_t i = 0; i < 7; ++i) idx[i] = *csv.Column(kCols[i]);
-  samples->clear();
-  samples->reserve(csv.rows.size());
-  for (const auto& r : csv.rows) {
-    core::ImuSample s;
-    s.t_ns = SecondsToNs(r[idx[0]]);
-    s.accel_m_s2 = {r[idx[1]], r[idx[2]], r[idx[3]]};
-    s.gyro_rad_s = {r[idx[4]], r[idx[5]], r[idx[6]]};
-    samples->push_back(s);
+  ImuCsvReader reader;
+  if (!reader.Open(path, error)) return false;
+  std::vector<core::ImuSample> read;
+  core::ImuSample s;
+  while (reader.Next(&s)) read.push_back(s);
+  if (!reader.ok()) {
+    *error = reader.error();
+    return false;
   }
+  *samples = std::move(read);
   return true;
 }
 

@@ -117,6 +117,181 @@ TEST(ImuCsv, NonFiniteCellsArePassedOnForTheEstimatorToReject) {
   EXPECT_FALSE(s[0].accel_m_s2.allFinite());
 }
 
+// The streaming reader under ReadImuCsv: one row at a time, the end told from an error.
+TEST(ImuCsvReader, DeliversTheRowsOneByOneInFileOrderThenSaysTheEnd) {
+  const std::string p = TempFile("stream.csv",
+                                 "t_s,ax,ay,az,gx,gy,gz\n"
+                                 "0,1,2,3,4,5,6\n"
+                                 "\n"
+                                 "0.001,7,8,9,10,11,12\n"
+                                 "0.002,13,14,15,16,17,18\n");
+  ImuCsvReader reader;
+  std::string err;
+  ASSERT_TRUE(reader.Open(p, &err)) << err;
+  EXPECT_TRUE(reader.ok());
+  EXPECT_FALSE(reader.at_end());
+  EXPECT_EQ(reader.rows(), 0u);
+  const std::size_t lines[] = {2, 4, 5};
+  core::ImuSample s;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(reader.Next(&s, &err)) << i << ": " << err;
+    const double v = 6.0 * i;
+    EXPECT_EQ(s.t_ns, 1'000'000 * i);
+    EXPECT_EQ(s.accel_m_s2, Eigen::Vector3d(v + 1, v + 2, v + 3));
+    EXPECT_EQ(s.gyro_rad_s, Eigen::Vector3d(v + 4, v + 5, v + 6));
+    EXPECT_EQ(reader.line(), lines[i]);
+    EXPECT_EQ(reader.rows(), static_cast<std::uint64_t>(i + 1));
+  }
+  err = "untouched";
+  EXPECT_FALSE(reader.Next(&s, &err));
+  EXPECT_TRUE(reader.ok());
+  EXPECT_TRUE(reader.at_end());
+  EXPECT_EQ(reader.error(), "");
+  EXPECT_EQ(err, "untouched");  // the end is no error
+  EXPECT_FALSE(reader.Next(&s));
+  EXPECT_EQ(reader.rows(), 3u);
+}
+
+TEST(ImuCsvReader, StopsAtTheFirstBadRowAndNamesItsLine) {
+  const std::string p = TempFile("stream_bad.csv",
+                                 "t_s,ax,ay,az,gx,gy,gz\n"
+                                 "0,0,0,9.8,0,0,0\n"
+                                 "0.001,0,0,9.8,0,0,0\n"
+                                 "0.002,0,0,9.8,0,0,oops\n"
+                                 "0.003,0,0,9.8,0,0,0\n");
+  ImuCsvReader reader;
+  std::string err;
+  ASSERT_TRUE(reader.Open(p, &err)) << err;
+  core::ImuSample s;
+  ASSERT_TRUE(reader.Next(&s, &err)) << err;
+  ASSERT_TRUE(reader.Next(&s, &err)) << err;
+  EXPECT_EQ(s.t_ns, 1'000'000);
+  EXPECT_FALSE(reader.Next(&s, &err));
+  EXPECT_FALSE(reader.ok());
+  EXPECT_FALSE(reader.at_end());
+  EXPECT_EQ(err, reader.error());
+  EXPECT_EQ(err.rfind(p + ":4: column gz: 'oops'", 0), 0u) << err;
+  EXPECT_EQ(reader.line(), 4u);
+  EXPECT_EQ(s.t_ns, 1'000'000);  // the sample is not touched by a bad row
+  // The good row after the bad one is not read: the reader stops at the first error.
+  EXPECT_FALSE(reader.Next(&s, &err));
+  EXPECT_FALSE(reader.ok());
+  EXPECT_EQ(reader.rows(), 2u);
+}
+
+// The same rows, once ended properly and once cut in the middle of the last number: the first
+// ends, the second is an error naming the cut line, after the rows before it.
+TEST(ImuCsvReader, TellsTheEndOfTheFileFromACutLastLine) {
+  const std::string rows = "t_s,ax,ay,az,gx,gy,gz\r\n0,0,0,9.8,0,0,0\r\n0.01,0,0,9.8,0,0,0";
+  for (const bool cut : {false, true}) {
+    const std::string p =
+        TempFile(cut ? "stream_cut.csv" : "stream_whole.csv", cut ? rows + ",0.0" : rows + "\r\n");
+    ImuCsvReader reader;
+    std::string err;
+    ASSERT_TRUE(reader.Open(p, &err)) << err;
+    core::ImuSample s;
+    int n = 0;
+    while (reader.Next(&s, &err)) ++n;
+    if (cut) {
+      EXPECT_EQ(n, 1);
+      EXPECT_FALSE(reader.ok());
+      EXPECT_FALSE(reader.at_end());
+      EXPECT_NE(err.find("stream_cut.csv:3: the last line has no line end"), std::string::npos)
+          << err;
+    } else {
+      EXPECT_EQ(n, 2);
+      EXPECT_TRUE(reader.ok());
+      EXPECT_TRUE(reader.at_end());
+    }
+  }
+}
+
+TEST(ImuCsvReader, AFileThatCannotBeReadFailsAtOpenAndDeliversNothing) {
+  const std::string header = TempFile("stream_header.csv", "t_s,ax,ay,az,gx,gy\n0,0,0,0,0,0\n");
+  for (const std::string& p :
+       {::testing::TempDir() + "/stream-does-not-exist.csv", ::testing::TempDir(), header}) {
+    ImuCsvReader reader;
+    std::string err;
+    EXPECT_FALSE(reader.Open(p, &err)) << p;
+    EXPECT_EQ(err.rfind(p + ":", 0), 0u) << err;
+    EXPECT_EQ(reader.error(), err);
+    EXPECT_FALSE(reader.ok());
+    EXPECT_FALSE(reader.at_end());
+    core::ImuSample s;
+    EXPECT_FALSE(reader.Next(&s));
+    EXPECT_EQ(reader.rows(), 0u);
+  }
+  const std::string no_gz = TempFile("stream_header.csv", "t_s,ax,ay,az,gx,gy\n");
+  ImuCsvReader reader;
+  std::string err;
+  EXPECT_FALSE(reader.Open(no_gz, &err));
+  EXPECT_NE(err.find("stream_header.csv:1: header lacks column(s) gz"), std::string::npos) << err;
+  ImuCsvReader unopened;
+  core::ImuSample s;
+  EXPECT_FALSE(unopened.Next(&s));
+  EXPECT_FALSE(unopened.ok());
+  EXPECT_FALSE(unopened.error().empty());
+}
+
+// The reader reads the file through a buffer of 64 KiB: a CR LF whose CR ends one fill and whose
+// LF starts the next is one line end, and lines go on being counted right across fills, for LF,
+// CR LF and lone CR files alike.
+TEST(ImuCsvReader, CountsLinesRightAcrossItsReadBuffer) {
+  for (const std::string eol : {"\n", "\r\n", "\r"}) {
+    std::string text = "t_s,ax,ay,az,gx,gy,gz,pad" + eol;
+    std::size_t rows = 0;
+    auto add = [&](const std::string& pad) {
+      text += std::to_string(rows) + ".5,0,0,9.8,0,0,0," + pad + eol;
+      ++rows;
+    };
+    const std::size_t boundary = std::size_t{1} << 16;
+    while (text.size() + 200 < boundary) add(std::string(rows % 17, 'p'));
+    // This row's line end starts at the last byte of the first fill.
+    const std::string prefix = std::to_string(rows) + ".5,0,0,9.8,0,0,0,";
+    add(std::string(boundary - 1 - text.size() - prefix.size(), 'q'));
+    ASSERT_EQ(text[boundary - 1], eol[0]);
+    while (text.size() < 3 * boundary) add(std::string(rows % 13, 'p'));
+    const std::string p = TempFile("stream_fills.csv", text);
+    ImuCsvReader reader;
+    std::string err;
+    ASSERT_TRUE(reader.Open(p, &err)) << err;
+    core::ImuSample s;
+    std::size_t n = 0;
+    while (reader.Next(&s, &err)) {
+      ASSERT_EQ(s.t_ns, static_cast<std::int64_t>(n) * 1'000'000'000 + 500'000'000) << n;
+      ASSERT_EQ(reader.line(), n + 2);
+      ++n;
+    }
+    EXPECT_TRUE(reader.at_end()) << err;
+    EXPECT_EQ(n, rows);
+  }
+}
+
+// A line longer than any row can be is refused, naming it, rather than held in memory (a file of
+// one line: no line ends, or not a CSV file at all).
+TEST(ImuCsvReader, RefusesALineLongerThanAnyRowNamingIt) {
+  const std::string p = TempFile("stream_long.csv", "t_s,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n" +
+                                                        std::string(kMaxLineLength + 1, '7') +
+                                                        "\n0.01,0,0,9.8,0,0,0\n");
+  ImuCsvReader reader;
+  std::string err;
+  ASSERT_TRUE(reader.Open(p, &err)) << err;
+  core::ImuSample s;
+  EXPECT_TRUE(reader.Next(&s, &err)) << err;
+  EXPECT_FALSE(reader.Next(&s, &err));
+  EXPECT_FALSE(reader.ok());
+  EXPECT_LT(err.size(), 200u);
+  EXPECT_NE(err.find("stream_long.csv:3: a line longer than"), std::string::npos) << err;
+  // A line of exactly that length is read like any other (its long cell an extra column).
+  const std::string row = "0,0,0,9.8,0,0,0,";
+  const std::string q =
+      TempFile("stream_long_ok.csv", "t_s,ax,ay,az,gx,gy,gz,note\n" + row +
+                                         std::string(kMaxLineLength - row.size(), 'x') + "\n");
+  std::vector<core::ImuSample> samples;
+  ASSERT_TRUE(ReadImuCsv(q, &samples, &err)) << err.substr(0, 200);
+  EXPECT_EQ(samples.size(), 1u);
+}
+
 TEST(TrajCsv, WrittenFieldsReadBackExactly) {
   TrajRow row;
   row.t_s = 12.345678901;

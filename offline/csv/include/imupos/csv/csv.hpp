@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iosfwd>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,12 +29,49 @@ struct NumericCsv {
 
 // Reads a numeric CSV. Fails (returns false, error says "FILE:LINE: problem") when the file
 // cannot be opened, a required column is missing, a row has too few cells or a cell is not a
-// number. Blank lines are skipped.
+// number. Blank lines are skipped. out is left as it was when false is returned.
 bool ReadNumericCsv(const std::string& path, const std::vector<std::string>& required_columns,
                     NumericCsv* out, std::string* error);
 
-// The replay input layout: t_s,ax,ay,az,gx,gy,gz (s, m/s^2 specific force, rad/s).
-// Values are passed on as read (non-finite values included): judging them is the estimator's job.
+// A line longer than this is no row of any of these files (a file without line ends, or not a
+// CSV file): the readers refuse it, naming its line, rather than hold it in memory.
+constexpr std::size_t kMaxLineLength = std::size_t{4} << 20;
+
+// The replay input layout: t_s,ax,ay,az,gx,gy,gz (s, m/s^2 specific force, rad/s), read one row
+// at a time: the memory it needs is the same whatever the file's length. The rules are those of
+// ReadNumericCsv (columns by name in any order, extra ones ignored even when not numbers, a UTF-8
+// byte order mark, LF, CR LF or lone CR line ends, blank lines skipped; a required cell that is
+// not a number, a NUL in it, a row with too few cells or a last line cut mid-line refused, the
+// cell quoted cut to 40 characters). Values are passed on as read (non-finite values included):
+// judging them is the estimator's job.
+class ImuCsvReader {
+ public:
+  ImuCsvReader();
+  ~ImuCsvReader();
+  ImuCsvReader(ImuCsvReader&&) noexcept;
+  ImuCsvReader& operator=(ImuCsvReader&&) noexcept;
+
+  // Opens the file and reads its header. False (error says why, also in error()) when the file
+  // is a directory, cannot be opened, is empty or its header lacks a column. Opening again
+  // starts afresh.
+  bool Open(const std::string& path, std::string* error);
+  // The next row: true with *sample set. False at the end of the file (ok() stays true,
+  // at_end() becomes true) or at the first bad row (ok() false, error() says "FILE:LINE:
+  // problem", also written to *error when given); after false, every call returns false.
+  bool Next(core::ImuSample* sample, std::string* error = nullptr);
+
+  bool ok() const;      // opened, and no bad row so far
+  bool at_end() const;  // every row was delivered
+  const std::string& error() const;
+  std::size_t line() const;    // the file line of the last row delivered, or of the error
+  std::uint64_t rows() const;  // rows delivered so far
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The whole file at once (on ImuCsvReader): samples is left as it was when false is returned.
 bool ReadImuCsv(const std::string& path, std::vector<core::ImuSample>* samples, std::string* error);
 void WriteImuCsvHeader(std::ostream& os);
 void WriteImuCsvRow(std::ostream& os, const core::ImuSample& sample);
