@@ -18,6 +18,7 @@
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/dds/participant.hpp"
+#include "imupos/dds/shm_clean.hpp"
 #include "imupos/runtime/log.hpp"
 #include "imupos/runtime/service.hpp"
 
@@ -129,6 +130,14 @@ bool LoadConfiguration(const Args& args, cfg::Config* config) {
 
 // Starts the service and runs it until the stop flag is set; errors go to the service log.
 int Serve(const cfg::Config& config, const std::string& service_id) {
+  // Shared-memory files of Fast DDS processes that were killed (a service before this one):
+  // removed, not left to fill /dev/shm.
+  const idds::ShmCleanResult shm = idds::CleanZombieSharedMemory();
+  if (shm.ports + shm.segments > 0) {
+    irt::Log(irt::LogLevel::kInfo,
+             "removed %d shared-memory ports and %d segments left by killed processes", shm.ports,
+             shm.segments);
+  }
   try {
     irt::ServiceOptions options;
     options.service_id = service_id;

@@ -30,7 +30,9 @@ set_target_properties(imupos_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # (build-tree runs and tests), then the installed copy.
 add_library(imupos_dds
   src/convert.cpp
-  src/participant.cpp)
+  src/participant.cpp
+  src/shm_clean.cpp
+  src/guarded_type.cpp)
 add_library(imupos::dds ALIAS imupos_dds)
 target_include_directories(imupos_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_dds

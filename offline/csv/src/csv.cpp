@@ -451,9 +451,10 @@ bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::strin
   const auto drift = csv.Column("drift_age_s");
   const auto stat = csv.Column("still_stat");
   const auto thr = csv.Column("still_threshold");
-  rows->clear();
-  rows->reserve(csv.rows.size());
-  for (const auto& r : csv.rows) {
+  std::vector<TrajRow> out;
+  out.reserve(csv.rows.size());
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const auto& r = csv.rows[k];
     TrajRow t;
     t.t_s = r[idx[0]];
     t.p_nav_m = {r[idx[1]], r[idx[2]], r[idx[3]]};
@@ -461,12 +462,24 @@ bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::strin
     t.q_nav_body = Eigen::Quaterniond(r[idx[7]], r[idx[8]], r[idx[9]], r[idx[10]]);
     t.still = r[idx[11]] != 0.0;
     if (valid) t.valid = r[*valid] != 0.0;
-    if (state) t.state = static_cast<int>(r[*state]);
+    if (state) {
+      // A motion state: 0, 1 or 2 (a cast of NaN or 3e9 to int was undefined: found by fuzzing).
+      const double s = r[*state];
+      if (!(s == 0.0 || s == 1.0 || s == 2.0)) {
+        if (error != nullptr) {
+          *error =
+              path + ":" + std::to_string(csv.line_numbers[k]) + ": column state must be 0, 1 or 2";
+        }
+        return false;
+      }
+      t.state = static_cast<int>(s);
+    }
     if (drift) t.drift_age_s = r[*drift];
     if (stat) t.still_stat = r[*stat];
     if (thr) t.still_threshold = r[*thr];
-    rows->push_back(t);
+    out.push_back(t);
   }
+  *rows = std::move(out);
   if (line_numbers != nullptr) *line_numbers = csv.line_numbers;
   return true;
 }

@@ -1,4 +1,5 @@
 // Reading a configuration: YAML over the defaults, every problem listed in one pass.
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <exception>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "imupos/config/config.hpp"
@@ -47,6 +49,35 @@ bool IsSection(const std::string& path) {
   return false;
 }
 
+// Counts the documents a parse yields and nothing else.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// How many documents the text holds, counting at most two. yaml-cpp 0.7's LoadAll never ends on
+// a line that starts with ',' (each parse yields a document without consuming it: found by
+// fuzzing, a one-character file that hung every program's --config and ate gigabytes).
+int DocumentsUpToTwo(const std::string& yaml_text) {
+  std::istringstream in(yaml_text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  int documents = 0;
+  while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
+  return documents;
+}
+
 class Loader {
  public:
   // `source` prefixes the messages that are about the text rather than a key (a file's path).
@@ -54,12 +85,13 @@ class Loader {
 
   LoadResult Load(const std::string& yaml_text) {
     try {
-      const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
-      if (documents.size() > 1) {
-        AddSourceError("holds " + std::to_string(documents.size()) +
-                       " YAML documents; a configuration is one");
-      } else if (documents.size() == 1) {
-        const YAML::Node& root = documents.front();
+      const int documents = DocumentsUpToTwo(yaml_text);
+      if (documents > 1) {
+        AddSourceError(
+            "holds more than one YAML document ('---', or a line starting with ','); a "
+            "configuration is one");
+      } else if (documents == 1) {
+        const YAML::Node root = YAML::Load(yaml_text);
         if (root.IsMap()) {
           Walk(root, "");
         } else if (!root.IsNull()) {

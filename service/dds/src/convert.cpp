@@ -226,6 +226,7 @@ void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->samples_refused(status.samples_refused);
   out->samples_bad_device_id(status.samples_bad_device_id);
   out->samples_queue_overflow(status.samples_queue_overflow);
+  out->messages_malformed(status.messages_malformed);
   out->samples_queue_share_dropped(status.samples_queue_share_dropped);
   out->queue_capacity(status.queue_capacity);
   out->queue_high_water(status.queue_high_water);
@@ -257,6 +258,7 @@ ServiceStatus FromMsg(const msg::ServiceStatus& status) {
   out.samples_refused = status.samples_refused();
   out.samples_bad_device_id = status.samples_bad_device_id();
   out.samples_queue_overflow = status.samples_queue_overflow();
+  out.messages_malformed = status.messages_malformed();
   out.samples_queue_share_dropped = status.samples_queue_share_dropped();
   out.queue_capacity = status.queue_capacity();
   out.queue_high_water = status.queue_high_water();

@@ -6,6 +6,7 @@
 
 #include "clock.hpp"
 #include "imupos/dds/convert.hpp"
+#include "imupos/dds/guarded_type.hpp"
 #include "imupos/runtime/log.hpp"
 
 namespace imupos::runtime {
@@ -48,6 +49,7 @@ void ImuListener::on_data_available(fdds::DataReader* reader) {
   std::lock_guard<std::mutex> lock(mutex_);
   while (reader->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
     if (!info_.valid_data) continue;  // instance state changes (writer gone) carry no reading
+    if (dds::LastDeserializeFailed()) continue;  // malformed: counted by the type, not queued
     entry_.device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
     entry_.writer = ToWriterId(info_.publication_handle);
     entry_.seq = msg_.reading().seq();
@@ -60,7 +62,7 @@ void ImuListener::on_data_available(fdds::DataReader* reader) {
 void ImuBatchListener::on_data_available(fdds::DataReader* reader) {
   std::lock_guard<std::mutex> lock(mutex_);
   while (reader->take_next_sample(&msg_, &info_) == ReturnCode_t::RETCODE_OK) {
-    if (!info_.valid_data) continue;
+    if (!info_.valid_data || dds::LastDeserializeFailed()) continue;
     const DeviceKey device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
     const WriterId writer = ToWriterId(info_.publication_handle);
     const std::int64_t now_ns = SteadyNs();

@@ -5,6 +5,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <thread>
 
+#include "imupos/dds/guarded_type.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
 #include "imupos/runtime/log.hpp"
@@ -55,8 +56,9 @@ class Service::Impl {
  private:
   WorkerEntities MakeEntities() {
     dds::Participant& p = *participant_;
-    fdds::Topic* imu = p.MakeTopic(dds::kImuTopic, new msg::ImuPubSubType());
-    fdds::Topic* batch = p.MakeTopic(dds::kImuBatchTopic, new msg::ImuBatchPubSubType());
+    // The input types drop and count a message that does not deserialize (dds/guarded_type.hpp).
+    fdds::Topic* imu = p.MakeTopic(dds::kImuTopic, new dds::GuardedImuType());
+    fdds::Topic* batch = p.MakeTopic(dds::kImuBatchTopic, new dds::GuardedImuBatchType());
     fdds::Topic* pose = p.MakeTopic(dds::kPoseTopic, new msg::PosePubSubType());
     fdds::Topic* bias = p.MakeTopic(dds::kBiasTopic, new msg::BiasPubSubType());
     fdds::Topic* stillness = p.MakeTopic(dds::kStillnessTopic, new msg::StillnessPubSubType());

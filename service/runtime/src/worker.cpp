@@ -11,6 +11,7 @@
 #include "clock.hpp"
 #include "imupos/core/estimator.hpp"
 #include "imupos/dds/convert.hpp"
+#include "imupos/dds/guarded_type.hpp"
 #include "imupos/runtime/log.hpp"
 
 namespace imupos::runtime {
@@ -288,6 +289,7 @@ void Worker::FillServiceCounts(std::int64_t now_ns) {
   s.samples_bad_device_id = registry_.samples_bad_device_id();
   s.samples_queue_overflow = queue_->overflow_count();
   s.samples_queue_share_dropped = queue_->share_drops();
+  s.messages_malformed = dds::MalformedMessages().load(std::memory_order_relaxed);
   s.queue_capacity = static_cast<std::uint32_t>(queue_->capacity());
   s.queue_high_water = static_cast<std::uint32_t>(queue_->high_water());
 }

@@ -84,6 +84,18 @@ TEST(ConfigLoad, RejectsWrongType) {
   EXPECT_EQ(ErrorsOf("stillness: 3\n"), Errors{"stillness = 3: must be a mapping of keys"});
 }
 
+TEST(ConfigLoad, ALineStartingWithACommaIsRefusedNotAHang) {
+  // yaml-cpp 0.7's LoadAll never ended on it: every program's --config hung and ate gigabytes
+  // (found by fuzzing).
+  for (const char* text : {",\n", "stillness:\n  window_s: 0.1\n,\n", ",\nstillness: {}\n"}) {
+    const LoadResult r = LoadString(text);
+    EXPECT_FALSE(r.ok) << text;
+    ASSERT_EQ(r.errors.size(), 1u) << text;
+  }
+  EXPECT_EQ(ErrorsOf(",\n"), Errors{"holds more than one YAML document ('---', or a line starting "
+                                    "with ','); a configuration is one"});
+}
+
 TEST(ConfigLoad, WindowsBeyondTheDeviceMemoryBudgetAreRefusedNamingTheKeys) {
   // bias.rest_window 1000000 once cost 73 MB per estimator, stillness.window_s 1000 584 MB, and
   // 1e6 s aborted the service with bad_alloc on its first reading.
@@ -277,7 +289,8 @@ TEST(ConfigLoad, RejectsRootThatIsNotAMapping) {
   EXPECT_EQ(ErrorsOf("- a\n- b\n"),
             Errors{"line 1, column 1: must be a mapping of sections, not [a, b]"});
   EXPECT_EQ(ErrorsOf("a: 1\n---\nb: 2\n"),
-            Errors{"holds 2 YAML documents; a configuration is one"});
+            Errors{"holds more than one YAML document ('---', or a line starting with ','); a "
+                   "configuration is one"});
 }
 
 TEST(ConfigLoad, ReadsFile) {

@@ -403,5 +403,19 @@ TEST(ImuCsv, WrittenSamplesReadBackExactly) {
   EXPECT_EQ(back[0].gyro_rad_s, s.gyro_rad_s);
 }
 
+TEST(TrajCsv, AStateThatIsNotAMotionStateIsRefusedNamingTheLine) {
+  // A state cell of NaN or 3e9 was cast to int: undefined behaviour (found by fuzzing).
+  const std::string header = TrajHeader(TrajColumns::kAll);
+  for (const char* state : {"nan", "3e9", "1.5", "-1"}) {
+    const std::string p = ::testing::TempDir() + "/traj_state.csv";
+    std::ofstream(p) << header << "\n0,0,0,0,0,0,0,1,0,0,0,1,1,1,0,1,3\n0,0,0,0,0,0,0,1,0,0,0,1,1,"
+                     << state << ",0,1,3\n";
+    std::vector<TrajRow> rows;
+    std::string err;
+    EXPECT_FALSE(ReadTrajCsv(p, &rows, &err)) << state;
+    EXPECT_NE(err.find(":3: column state must be 0, 1 or 2"), std::string::npos) << err;
+  }
+}
+
 }  // namespace
 }  // namespace imupos::csv

@@ -231,6 +231,7 @@ ServiceStatus MakeServiceStatus() {
   s.samples_bad_device_id = 105;
   s.samples_queue_overflow = 106;
   s.samples_queue_share_dropped = 105;
+  s.messages_malformed = 104;
   s.queue_capacity = 16384;
   s.queue_high_water = 16383;
   s.dds_samples_lost = 107;
@@ -264,6 +265,7 @@ TEST(Convert, ServiceStatusRoundTrip) {
   EXPECT_EQ(r.samples_bad_device_id, s.samples_bad_device_id);
   EXPECT_EQ(r.samples_queue_overflow, s.samples_queue_overflow);
   EXPECT_EQ(r.samples_queue_share_dropped, s.samples_queue_share_dropped);
+  EXPECT_EQ(r.messages_malformed, s.messages_malformed);
   EXPECT_EQ(r.queue_capacity, s.queue_capacity);
   EXPECT_EQ(r.queue_high_water, s.queue_high_water);
   EXPECT_EQ(r.dds_samples_lost, s.dds_samples_lost);

@@ -58,6 +58,7 @@ struct ServiceStatus {
   std::uint64_t devices_refused = 0;  // distinct ids refused (max_devices reached)
   std::uint64_t samples_refused = 0;  // readings of refused devices
   std::uint64_t samples_bad_device_id = 0;
+  std::uint64_t messages_malformed = 0;  // input messages that did not deserialize
   std::uint64_t samples_queue_overflow = 0;
   std::uint64_t samples_queue_share_dropped = 0;  // of it: a device over its fair share
   std::uint32_t queue_capacity = 0;
