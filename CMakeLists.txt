@@ -7,6 +7,7 @@ option(IMUPOS_WERROR "Treat warnings as errors" OFF)
 option(IMUPOS_BUILD_DDS "Build the DDS service, IDL types and clients (needs Fast DDS)" ON)
 option(IMUPOS_BUILD_TESTS "Build the tests" ON)
 option(IMUPOS_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+option(IMUPOS_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; docs/fuzzing.md)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +28,16 @@ if(IMUPOS_SANITIZE)
   target_compile_options(imupos_build_flags INTERFACE -fsanitize=address,undefined
                                                       -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(imupos_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+# A fuzz build instruments every target it compiles, the generated IDL types included: coverage
+# for libFuzzer, ASan and UBSan (fatal), and assertions on whatever the build type says.
+if(IMUPOS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "IMUPOS_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

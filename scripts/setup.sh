@@ -10,6 +10,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  clang libclang-rt-14-dev llvm  # tests/fuzz: clang, libFuzzer, ASan/UBSan runtimes, llvm-symbolizer
   iproute2 util-linux  # ip and unshare: the network namespaces the DDS tests make for themselves
   python3 python3-numpy  # ../shared/tools/plain_strapdown.py, the baseline of the recording tier
 )

@@ -2,6 +2,8 @@
 # The whole test suite from scratch: installs what is missing, builds, runs every tier.
 #   1. unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
 #   2. everything (unit, scenario, recordings, integration, smoke benchmarks) in build/
+#   3. the fuzz targets, 60 s each (tests/fuzz/run.sh, clang, build-fuzz/; docs/fuzzing.md),
+#      skipped, saying so, when clang's fuzzer runtime is missing
 # Recording tests look for ../shared/data and skip, saying so, when it is absent.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,3 +21,12 @@ echo "== full build (all tiers) =="
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
+
+echo "== fuzzing (libFuzzer, 60 s a target) =="
+fuzz_rc=0
+"$root/tests/fuzz/run.sh" 60 || fuzz_rc=$?
+if [ "$fuzz_rc" -eq 77 ]; then
+  echo "fuzz: skipped: clang's fuzzer runtime is missing (see above)"
+elif [ "$fuzz_rc" -ne 0 ]; then
+  exit "$fuzz_rc"
+fi

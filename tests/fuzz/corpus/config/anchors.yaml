@@ -1,0 +1,3 @@
+common: &c
+  max_gap_s: 0.3
+gate: *c

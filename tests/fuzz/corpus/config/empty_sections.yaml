@@ -1,0 +1,4 @@
+# every key commented out
+stillness:
+  # window_s: 0.1
+attitude:

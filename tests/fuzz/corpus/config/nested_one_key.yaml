@@ -1,0 +1,2 @@
+stillness:
+  t_stop_max_s: 2.5

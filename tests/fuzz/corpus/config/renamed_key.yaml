@@ -1,0 +1,2 @@
+bias:
+  median_window: 2048

@@ -1,0 +1,2 @@
+  gyro_mean_sigmas: 6.0
+, so that
