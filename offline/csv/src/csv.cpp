@@ -463,12 +463,13 @@ bool ReadTrajCsv(const std::string& path, std::vector<TrajRow>* rows, std::strin
     t.still = r[idx[11]] != 0.0;
     if (valid) t.valid = r[*valid] != 0.0;
     if (state) {
-      // A motion state: 0, 1 or 2 (a cast of NaN or 3e9 to int was undefined: found by fuzzing).
+      // A motion state 0, 1 or 2, or -1 (none: what a row without one is written with); a cast
+      // of NaN or 3e9 to int was undefined (found by fuzzing).
       const double s = r[*state];
-      if (!(s == 0.0 || s == 1.0 || s == 2.0)) {
+      if (!(s == -1.0 || s == 0.0 || s == 1.0 || s == 2.0)) {
         if (error != nullptr) {
-          *error =
-              path + ":" + std::to_string(csv.line_numbers[k]) + ": column state must be 0, 1 or 2";
+          *error = path + ":" + std::to_string(csv.line_numbers[k]) +
+                   ": column state must be 0, 1 or 2 (or -1: none)";
         }
         return false;
       }

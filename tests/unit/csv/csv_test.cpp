@@ -406,14 +406,15 @@ TEST(ImuCsv, WrittenSamplesReadBackExactly) {
 TEST(TrajCsv, AStateThatIsNotAMotionStateIsRefusedNamingTheLine) {
   // A state cell of NaN or 3e9 was cast to int: undefined behaviour (found by fuzzing).
   const std::string header = TrajHeader(TrajColumns::kAll);
-  for (const char* state : {"nan", "3e9", "1.5", "-1"}) {
+  for (const char* state : {"nan", "3e9", "1.5", "-2"}) {
     const std::string p = ::testing::TempDir() + "/traj_state.csv";
     std::ofstream(p) << header << "\n0,0,0,0,0,0,0,1,0,0,0,1,1,1,0,1,3\n0,0,0,0,0,0,0,1,0,0,0,1,1,"
                      << state << ",0,1,3\n";
     std::vector<TrajRow> rows;
     std::string err;
     EXPECT_FALSE(ReadTrajCsv(p, &rows, &err)) << state;
-    EXPECT_NE(err.find(":3: column state must be 0, 1 or 2"), std::string::npos) << err;
+    EXPECT_NE(err.find(":3: column state must be 0, 1 or 2 (or -1: none)"), std::string::npos)
+        << err;
   }
 }
 
