@@ -15,7 +15,6 @@ void RestEstimates::Reset() noexcept {
   noise_ = RestNoise{};
   bias_ = BiasEstimate{};
   gyro_bias_sigma_rad_s_ = 0.0;
-  has_gyro_bias_ = false;
 }
 
 void RestEstimates::ForgetRest() noexcept {
@@ -58,7 +57,7 @@ void RestEstimates::Book(const RestStats& st) noexcept {
   bias_.gyro_spread_rad_s = st.gyro_spread;
 }
 
-bool RestEstimates::Accept(const RestStats& st, bool for_gyro) noexcept {
+bool RestEstimates::Accept(const RestStats& st) noexcept {
   const double ratio = config_.max_spread_ratio;
   const double accel_limit = ratio * std::max(noise_.accel_m_s2, stillness_.accel_noise_floor_m_s2);
   const double gyro_limit = ratio * std::max(noise_.gyro_rad_s, stillness_.gyro_noise_floor_rad_s);
@@ -71,24 +70,24 @@ bool RestEstimates::Accept(const RestStats& st, bool for_gyro) noexcept {
     bias_.reject_reason = "gyro spread above bias.max_spread_ratio x rest noise";
     return false;
   }
-  if (for_gyro && has_gyro_bias_) {
-    const double sigma_new = std::max(noise_.gyro_rad_s, stillness_.gyro_noise_floor_rad_s) /
-                             std::sqrt(static_cast<double>(std::max(st.count, 1u)));
-    const double limit =
-        config_.max_gyro_change_rad_s + 4.0 * std::hypot(sigma_new, gyro_bias_sigma_rad_s_);
-    if ((GyroCentre(st) - bias_.gyro_body_rad_s).norm() > limit) {
-      bias_.reject_reason = "gyro centre beyond bias.max_gyro_change_rad_s of the bias";
-      return false;
-    }
-  }
   bias_.accepted = true;
   bias_.reject_reason = "";
   return true;
 }
 
+bool RestEstimates::AcceptGyroChange(const RestStats& st) noexcept {
+  const double sigma_new = std::max(noise_.gyro_rad_s, stillness_.gyro_noise_floor_rad_s) /
+                           std::sqrt(static_cast<double>(std::max(st.count, 1u)));
+  const double limit =
+      config_.max_gyro_change_rad_s + 4.0 * std::hypot(sigma_new, gyro_bias_sigma_rad_s_);
+  if ((GyroCentre(st) - bias_.gyro_body_rad_s).norm() <= limit) return true;
+  bias_.accepted = false;
+  bias_.reject_reason = "gyro centre beyond bias.max_gyro_change_rad_s of the bias";
+  return false;
+}
+
 void RestEstimates::UseCentres(const RestStats& st, const Eigen::Quaterniond& q_nav_body) noexcept {
   bias_.gyro_body_rad_s = GyroCentre(st);
-  has_gyro_bias_ = true;
   gyro_bias_sigma_rad_s_ =
       noise_.gyro_rad_s / std::sqrt(static_cast<double>(std::max(st.count, 1u)));
   // The paper's zero bias in the nav frame: the whole rest specific force less g.
@@ -111,8 +110,9 @@ void RestEstimates::TakeBias(std::int64_t cutoff_ns,
   if (!Stats(cutoff_ns, &st)) return;
   pushes_since_estimate_ = 0;
   rest_has_estimate_ = true;
+  const bool has_bias = bias_.valid;  // the alignment's at least: a gyro centre to compare with
   Book(st);
-  if (Accept(st, true)) UseCentres(st, q_nav_body);
+  if (Accept(st) && (!has_bias || AcceptGyroChange(st))) UseCentres(st, q_nav_body);
 }
 
 void RestEstimates::EndRest(double rest_age_s, std::int64_t onset_ns,
@@ -123,7 +123,7 @@ void RestEstimates::EndRest(double rest_age_s, std::int64_t onset_ns,
 
 void RestEstimates::TakeRestGravity(const RestStats& st) noexcept {
   Book(st);
-  if (Accept(st, false)) {
+  if (Accept(st)) {
     bias_.accel_nav_m_s2 = Eigen::Vector3d(0.0, 0.0, st.accel_mean.norm() - noise_.gravity_m_s2);
   }
 }

@@ -149,10 +149,10 @@ void Worker::WarnOfRaisedThreshold(const DeviceKey& key, Slot& slot) {
   slot.warned_threshold_raised = true;
   Log(LogLevel::kWarn,
       "device %s: stillness.a_dot_max_m_s2 = %g m/s^2 is below the noise of this sensor's step "
-      "difference at stillness.step_s %g s (99th percentile %.3g m/s^2, from the noise of its "
-      "first rest): the paper detector uses %.3g m/s^2 (stillness.raise_a_dot_max_to_noise)",
+      "difference at stillness.step_s %g s: the paper detector uses its 99th percentile, %.3g "
+      "m/s^2, from the noise of the first rest (stillness.raise_a_dot_max_to_noise)",
       key.c_str(), config_.estimator.stillness.a_dot_max_m_s2, config_.estimator.stillness.step_s,
-      still.threshold, still.threshold);
+      still.threshold);
 }
 
 Admitted Worker::Admit(const DeviceKey& key, std::int64_t now_ns) {

@@ -100,7 +100,9 @@ class RestEstimates {
   // Books a new estimate from st (sequence, window, spreads).
   void Book(const RestStats& st) noexcept;
   // The spread checks of a booked estimate: true (accepted) when it may be used.
-  bool Accept(const RestStats& st, bool for_gyro) noexcept;
+  bool Accept(const RestStats& st) noexcept;
+  // After Accept, for the gyro centre: within bias.max_gyro_change_rad_s of the bias in use.
+  bool AcceptGyroChange(const RestStats& st) noexcept;
   void UseCentres(const RestStats& st, const Eigen::Quaterniond& q_nav_body) noexcept;
 
   BiasConfig config_;
@@ -109,7 +111,6 @@ class RestEstimates {
   RestNoise noise_;
   BiasEstimate bias_;
   double gyro_bias_sigma_rad_s_ = 0.0;
-  bool has_gyro_bias_ = false;             // a gyro bias was taken since Reset
   std::size_t pushes_since_estimate_ = 0;  // rest samples since the last estimate was taken
   bool rest_has_estimate_ = false;         // an estimate was taken in this rest
 };
