@@ -35,6 +35,21 @@ std::string StatusTsv(const Store& store, std::uint64_t pose_samples_lost) {
     line("seq_missing_total", s.seq_missing_total);
     line("poses_published_total", s.poses_published_total);
     line("publish_errors", s.publish_errors);
+    line("timing.period_s", s.timing.period_s);
+    line("timing.readings", s.timing.readings);
+    for (const auto& [name, stage] :
+         {std::pair<const char*, const dds::StageTiming*>{"dds_in", &s.timing.dds_in},
+          {"queue", &s.timing.queue},
+          {"estimator", &s.timing.estimator},
+          {"dds_out", &s.timing.dds_out}}) {
+      const std::string p = std::string("timing.") + name + ".";
+      line(p + "mean_s", stage->mean_s);
+      line(p + "p99_s", stage->p99_s);
+      line(p + "max_s", stage->max_s);
+    }
+    line("timing.write_max_s", s.timing.write_max_s);
+    line("timing.write_max_topic", s.timing.write_max_topic);
+    line("timing.pass_max_s", s.timing.pass_max_s);
     for (const dds::DeviceStatus& d : s.devices) {
       const std::string p = "device." + d.device_id + ".";
       line(p + "received", d.samples.received);

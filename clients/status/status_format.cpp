@@ -181,6 +181,29 @@ std::string ToJson(const dds::ServiceStatus& s) {
   o.Field("ros2_rejected_bad_stamp", s.ros2_rejected_bad_stamp);
   o.Field("ros2_rejected_no_gyro", s.ros2_rejected_no_gyro);
   o.Field("ros2_rejected_no_accel", s.ros2_rejected_no_accel);
+  o.Raw("timing");
+  {
+    const dds::TimingSplit& t = s.timing;
+    JsonObject j(&out);
+    j.Field("period_s", t.period_s);
+    j.Field("readings", t.readings);
+    const std::pair<const char*, const dds::StageTiming*> stages[] = {{"dds_in", &t.dds_in},
+                                                                      {"queue", &t.queue},
+                                                                      {"estimator", &t.estimator},
+                                                                      {"dds_out", &t.dds_out}};
+    for (const auto& [name, stage] : stages) {
+      j.Raw(name);
+      JsonObject st(&out);
+      st.Field("mean_s", stage->mean_s);
+      st.Field("p99_s", stage->p99_s);
+      st.Field("max_s", stage->max_s);
+      st.Close();
+    }
+    j.Field("write_max_s", t.write_max_s);
+    j.Field("write_max_topic", t.write_max_topic);
+    j.Field("pass_max_s", t.pass_max_s);
+    j.Close();
+  }
   o.Raw("devices") << '[';
   for (std::size_t i = 0; i < s.devices.size(); ++i) {
     if (i > 0) out << ',';
@@ -213,6 +236,19 @@ std::string ToTable(const dds::ServiceStatus& s) {
                 static_cast<unsigned long long>(s.poses_published_total));
   out << line;
   out << "refused or lost: " << NonZero(ServiceRefusals(s)) << '\n';
+  {
+    const dds::TimingSplit& t = s.timing;
+    std::snprintf(
+        line, sizeof line,
+        "worker, last %.1f s, %llu readings, p99/max ms: dds in %.3f/%.3f, queue "
+        "%.3f/%.3f, estimator %.3f/%.3f, dds out %.3f/%.3f; longest write %.3f ms "
+        "(%s), longest pass %.3f ms\n",
+        t.period_s, static_cast<unsigned long long>(t.readings), t.dds_in.p99_s * 1e3,
+        t.dds_in.max_s * 1e3, t.queue.p99_s * 1e3, t.queue.max_s * 1e3, t.estimator.p99_s * 1e3,
+        t.estimator.max_s * 1e3, t.dds_out.p99_s * 1e3, t.dds_out.max_s * 1e3, t.write_max_s * 1e3,
+        t.write_max_topic.empty() ? "none" : t.write_max_topic.c_str(), t.pass_max_s * 1e3);
+    out << line;
+  }
   std::snprintf(line, sizeof line, "%-15s %-5s %9s %10s %10s %9s %8s %10s  %s\n", "device", "stale",
                 "last (s)", "received", "accepted", "rejected", "missing", "poses", "refusals");
   out << line;

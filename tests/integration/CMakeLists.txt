@@ -57,6 +57,7 @@ foreach(name
     AMountedBodysPoseIsPublishedAsTheEstimatorComputesIt
     PoseBatchesCarryEveryPoseOfThePoseTopicInOrder
     PoseBatchOnlyLeavesThePoseTopicSilent
+    StatusTimingSplitCoversEveryReadingOnceWithEachStagesMeanP99AndMax
     BadSamplesRejectedCountedAndIsolated
     MetricsEndpointOverLoopbackHttpCountsWhatTheStatusTopicCarries
     PublisherRestartHandledAndReported

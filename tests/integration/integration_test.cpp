@@ -1498,6 +1498,88 @@ TEST_F(ServiceTest, PoseBatchOnlyLeavesThePoseTopicSilent) {
   StopServiceAndCheckClean();
 }
 
+// --- The worker's timing on imupos/status (TimingSplit) ---
+
+// Every status of one service that a KEEP_ALL reader received, in order.
+class Statuses {
+ public:
+  Statuses(int domain, const std::string& service_id) : service_id_(service_id) {
+    dds::LoadQosProfiles(dds::DefaultQosFile());
+    participant_ = std::make_unique<dds::Participant>(domain, TestDdsProfile(), "itest-statuses");
+    dds::Participant& p = *participant_;
+    reader_ = p.MakeReader(p.MakeTopic(dds::kStatusTopic, new msg::ServiceStatusPubSubType()),
+                           dds::kProfileStatusReader, &statuses_,
+                           eprosima::fastdds::dds::StatusMask::data_available());
+  }
+  ~Statuses() { participant_.reset(); }
+  std::vector<msg::ServiceStatus> All() const {
+    std::vector<msg::ServiceStatus> out;
+    for (const msg::ServiceStatus& s : statuses_.Received()) {
+      if (s.service_id().to_string() == service_id_) out.push_back(s);
+    }
+    return out;
+  }
+
+ private:
+  std::string service_id_;
+  KeepAll<msg::ServiceStatus> statuses_;
+  std::unique_ptr<dds::Participant> participant_;  // after the listener: deleted first
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+// Each status says where the worker's time went since the previous one: every reading the
+// estimator stepped is timed once (the periods of all statuses add up to the uptime, and their
+// readings to received_total), each stage's p99 lies between its mean and its maximum, and the
+// longest write names an output topic.
+TEST_F(ServiceTest, StatusTimingSplitCoversEveryReadingOnceWithEachStagesMeanP99AndMax) {
+  ASSERT_NO_FATAL_FAILURE(StartService(28, "", "", {}, "0.5"));
+  Statuses statuses(domain_, service_id_);
+  const StreamSpec single = Device("timed-a", 41);
+  const StreamSpec batched = Device("timed-b", 42);
+  ChildProcess& a = StartPublisher({single}, {"--pace", "4"});
+  ChildProcess& b = StartPublisher({batched}, {"--pace", "4", "--batch", "8"});
+  ASSERT_EQ(a.Wait(seconds(60)), 0) << a.Log();
+  ASSERT_EQ(b.Wait(seconds(60)), 0) << b.Log();
+  const std::uint64_t n = BuildStream(single).size() + BuildStream(batched).size();
+  // Until a status after the one that saw the last reading: that period is closed too.
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        const auto all = statuses.All();
+        return all.size() >= 2 && all[all.size() - 2].received_total() >= n;
+      },
+      seconds(30)))
+      << statuses.All().size() << " statuses";
+  const std::vector<msg::ServiceStatus> all = statuses.All();
+  const msg::ServiceStatus& last = all.back();
+  ASSERT_EQ(last.received_total(), n);
+  double period_sum_s = 0.0;
+  std::uint64_t timed = 0;
+  for (const msg::ServiceStatus& s : all) {
+    const msg::TimingSplit& t = s.timing();
+    period_sum_s += t.period_s();
+    timed += t.readings();
+    if (t.readings() == 0) continue;
+    const std::pair<const char*, const msg::StageTiming*> stages[] = {{"dds_in", &t.dds_in()},
+                                                                      {"queue", &t.queue()},
+                                                                      {"estimator", &t.estimator()},
+                                                                      {"dds_out", &t.dds_out()}};
+    for (const auto& [name, stage] : stages) {
+      EXPECT_LE(stage->p99_s(), stage->max_s()) << name;
+      EXPECT_GE(stage->max_s(), stage->mean_s()) << name;
+      EXPECT_LE(stage->max_s(), t.period_s() + 1.0) << name << ": longer than its period";
+    }
+    EXPECT_GT(t.estimator().mean_s(), 0.0);
+    EXPECT_GT(t.dds_out().mean_s(), 0.0) << "a pose is written for every reading";
+    EXPECT_GT(t.pass_max_s(), 0.0);
+    EXPECT_GT(t.write_max_s(), 0.0);
+    EXPECT_EQ(t.write_max_topic().to_string().rfind("imupos/", 0), 0u) << t.write_max_topic();
+  }
+  // No status missed (else the sums below could not be checked): the periods tile the uptime.
+  ASSERT_NEAR(period_sum_s, last.uptime_s(), 1e-6) << all.size() << " statuses";
+  EXPECT_EQ(timed, n) << "every reading timed once";
+  StopServiceAndCheckClean();
+}
+
 // --- ROS 2 interoperability (ros2.enabled, docs/ros2.md). No ROS 2 here (not packaged for
 // Debian 12): plain Fast DDS participants with ROS 2's topic names, type names and QoS stand in
 // for a ROS 2 IMU driver (imupos-itest-ros2-pub) and for a ROS 2 subscriber (Ros2Outputs). ---

@@ -272,6 +272,46 @@ DeviceStatus FromMsg(const msg::DeviceStatus& status) {
   return out;
 }
 
+namespace {
+
+void ToMsg(const StageTiming& stage, msg::StageTiming* out) {
+  out->mean_s(stage.mean_s);
+  out->p99_s(stage.p99_s);
+  out->max_s(stage.max_s);
+}
+
+StageTiming FromMsg(const msg::StageTiming& stage) {
+  return {stage.mean_s(), stage.p99_s(), stage.max_s()};
+}
+
+void ToMsg(const TimingSplit& timing, msg::TimingSplit* out) {
+  out->period_s(timing.period_s);
+  out->readings(timing.readings);
+  ToMsg(timing.dds_in, &out->dds_in());
+  ToMsg(timing.queue, &out->queue());
+  ToMsg(timing.estimator, &out->estimator());
+  ToMsg(timing.dds_out, &out->dds_out());
+  out->write_max_s(timing.write_max_s);
+  out->write_max_topic(timing.write_max_topic.substr(0, 31));
+  out->pass_max_s(timing.pass_max_s);
+}
+
+TimingSplit FromMsg(const msg::TimingSplit& timing) {
+  TimingSplit out;
+  out.period_s = timing.period_s();
+  out.readings = timing.readings();
+  out.dds_in = FromMsg(timing.dds_in());
+  out.queue = FromMsg(timing.queue());
+  out.estimator = FromMsg(timing.estimator());
+  out.dds_out = FromMsg(timing.dds_out());
+  out.write_max_s = timing.write_max_s();
+  out.write_max_topic = timing.write_max_topic().to_string();
+  out.pass_max_s = timing.pass_max_s();
+  return out;
+}
+
+}  // namespace
+
 void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->service_id(status.service_id);
   out->stamp_ns(status.stamp_ns);
@@ -305,6 +345,7 @@ void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->ros2_rejected_bad_stamp(status.ros2_rejected_bad_stamp);
   out->ros2_rejected_no_gyro(status.ros2_rejected_no_gyro);
   out->ros2_rejected_no_accel(status.ros2_rejected_no_accel);
+  ToMsg(status.timing, &out->timing());
   const std::size_t n = std::min(status.devices.size(), kMaxStatusDevices);
   out->devices().resize(n);
   for (std::size_t i = 0; i < n; ++i) ToMsg(status.devices[i], &out->devices()[i]);
@@ -344,6 +385,7 @@ ServiceStatus FromMsg(const msg::ServiceStatus& status) {
   out.ros2_rejected_bad_stamp = status.ros2_rejected_bad_stamp();
   out.ros2_rejected_no_gyro = status.ros2_rejected_no_gyro();
   out.ros2_rejected_no_accel = status.ros2_rejected_no_accel();
+  out.timing = FromMsg(status.timing());
   out.devices.reserve(status.devices().size());
   for (const msg::DeviceStatus& d : status.devices()) out.devices.push_back(FromMsg(d));
   return out;

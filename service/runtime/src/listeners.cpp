@@ -25,6 +25,11 @@ WriterId ToWriterId(const fdds::InstanceHandle_t& handle) {
   return id;
 }
 
+// From the writer's source timestamp to now (wall clocks: one host, or synchronised clocks).
+std::int64_t TransitNs(const fdds::SampleInfo& info) {
+  return WallNs() - info.source_timestamp.to_ns();
+}
+
 }  // namespace
 
 void QueueWriterGone(SampleQueue* queue, const fdds::SubscriptionMatchedStatus& info) noexcept {
@@ -70,6 +75,7 @@ void ImuListener::on_data_available(fdds::DataReader* reader) {
     entry_.seq = msg_.reading().seq();
     entry_.sample = dds::ToCore(msg_.reading());
     entry_.received_ns = SteadyNs();
+    entry_.transit_ns = TransitNs(info_);
     queue_->Push(entry_);
   }
 }
@@ -81,6 +87,7 @@ void ImuBatchListener::on_data_available(fdds::DataReader* reader) {
     const DeviceKey device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
     const WriterId writer = ToWriterId(info_.publication_handle);
     const std::int64_t now_ns = SteadyNs();
+    const std::int64_t transit_ns = TransitNs(info_);
     const auto& readings = msg_.readings();
     for (std::size_t begin = 0; begin < readings.size(); begin += entries_.size()) {
       const std::size_t n = std::min(entries_.size(), readings.size() - begin);
@@ -91,6 +98,7 @@ void ImuBatchListener::on_data_available(fdds::DataReader* reader) {
         entry.seq = readings[begin + i].seq();
         entry.sample = dds::ToCore(readings[begin + i]);
         entry.received_ns = now_ns;
+        entry.transit_ns = transit_ns;
       }
       queue_->PushMany(entries_.data(), n);
     }
@@ -133,6 +141,7 @@ void Ros2ImuListener::on_data_available(fdds::DataReader* reader) {
     entry_.writer = ToWriterId(info_.publication_handle);
     entry_.seq = static_cast<std::uint64_t>(info_.sample_identity.sequence_number().to64long());
     entry_.received_ns = SteadyNs();
+    entry_.transit_ns = TransitNs(info_);
     queue_->Push(entry_);
   }
 }

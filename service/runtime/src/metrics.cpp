@@ -125,6 +125,7 @@ class MetricsExporter::Collector : public prometheus::Collectable {
                       static_cast<double>(s.stamp_ns) * 1e-9));
     AddDevices(s, &out);
     AddLatency(&out);
+    AddTiming(s.timing, &out);
     return out;
   }
 
@@ -198,6 +199,33 @@ class MetricsExporter::Collector : public prometheus::Collectable {
     metric.histogram.sample_sum = latency_.sum_s;
     family.metric.push_back(std::move(metric));
     out->push_back(std::move(family));
+  }
+
+  // The status's TimingSplit (the last status period) as gauges.
+  static void AddTiming(const dds::TimingSplit& t, std::vector<MetricFamily>* out) {
+    const auto G = MetricType::Gauge;
+    MetricFamily stages = Family("imupos_worker_stage_seconds",
+                                 "A reading's time in each stage (label stage: dds_in, queue, "
+                                 "estimator, dds_out; label stat: mean, p99, max) over the last "
+                                 "status period",
+                                 G);
+    const std::pair<const char*, const dds::StageTiming*> split[] = {{"dds_in", &t.dds_in},
+                                                                     {"queue", &t.queue},
+                                                                     {"estimator", &t.estimator},
+                                                                     {"dds_out", &t.dds_out}};
+    for (const auto& [name, stage] : split) {
+      Add(&stages, stage->mean_s, {{"stage", name}, {"stat", "mean"}});
+      Add(&stages, stage->p99_s, {{"stage", name}, {"stat", "p99"}});
+      Add(&stages, stage->max_s, {{"stage", name}, {"stat", "max"}});
+    }
+    out->push_back(std::move(stages));
+    out->push_back(One("imupos_worker_write_max_seconds",
+                       "The longest DataWriter::write() of the last status period", G,
+                       t.write_max_s));
+    out->push_back(One("imupos_worker_pass_max_seconds",
+                       "The longest time the worker spent away from the queue in the last status "
+                       "period",
+                       G, t.pass_max_s));
   }
 
   const SampleQueue* queue_;

@@ -117,8 +117,10 @@ Worker::Worker(const config::Config& config, const ServiceOptions& options, Samp
       state_period_ns_(core::SToNs(config.service.state_save_period_s)),
       config_fingerprint_(EstimatorFingerprint(config::ToYaml(EstimatorOnly(config.estimator)))),
       health_(config.health),
-      metrics_(metrics) {
+      metrics_(metrics),
+      timing_(start_ns_) {
   status_.service_id = options.service_id;
+  status_.timing.write_max_topic.reserve(31);  // the longest topic name the message holds
   reply_msg_.service_id(options.service_id.substr(0, 31));
   status_.devices.reserve(std::min(registry_.max_devices(), dds::kMaxStatusDevices));
   // A slot is listed again when its batch filled and got a pose in the same pass: at most one
@@ -138,6 +140,7 @@ void Worker::Run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     const std::size_t n =
         queue_->PopUntil(&pop_buffer_, std::min(next_housekeeping, next_liveliness));
+    pop_ns_ = SteadyNs();
     for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
     if (commands_ != nullptr && commands_->pending()) HandleCommands();
     FlushPoseBatches();
@@ -158,6 +161,8 @@ void Worker::Run(const std::atomic<bool>& stop) {
       }
       next_housekeeping = now + kHousekeepingPeriod;
     }
+    // The whole pass, from the pop to the next: what the readings queued behind it waited.
+    timing_.ObservePass(SteadyNs() - pop_ns_);
   }
   Drain();
   if (saver_ != nullptr) {  // every device's last state, whatever the period
@@ -173,6 +178,7 @@ void Worker::Run(const std::atomic<bool>& stop) {
 void Worker::Drain() {
   for (std::size_t round = 0; round * kPopBatch < queue_->capacity(); ++round) {
     const std::size_t n = queue_->PopUntil(&pop_buffer_, SteadyClock::now());
+    pop_ns_ = SteadyNs();
     for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
     FlushPoseBatches();
     if (n < kPopBatch) break;
@@ -197,7 +203,9 @@ void Worker::Process(const QueuedSample& entry) {
   admitted.tracker->OnQueueDrops(entry.dropped_before);
   if (!Track(*admitted.tracker, slot, entry)) return;
   if (slot.outage_pending) CountOutage(entry.device, slot, entry.seq);
+  const std::int64_t step_begin_ns = SteadyNs();
   const core::StepResult result = slot.estimator.Step(entry.sample);
+  const std::int64_t step_end_ns = SteadyNs();
   slot.last_seq = entry.seq;
   if (result.accepted()) {
     admitted.tracker->OnAccepted(entry.sample.t_ns);
@@ -208,6 +216,8 @@ void Worker::Process(const QueuedSample& entry) {
   }
   if (!slot.warned_threshold_raised) WarnOfRaisedThreshold(entry.device, slot);
   Publish(admitted.slot, slot, entry, result);
+  timing_.ObserveReading(entry.transit_ns, pop_ns_ - entry.received_ns, step_end_ns - step_begin_ns,
+                         SteadyNs() - step_end_ns);
 }
 
 // Once per device, when its measured noise first shows that the configured stillness limit is
@@ -402,7 +412,9 @@ void Worker::PublishRos2(Slot& slot) {
 }
 
 bool Worker::Write(fdds::DataWriter* writer, void* sample) {
+  const std::int64_t begin_ns = SteadyNs();
   const ReturnCode_t rc = writer->write(sample, fdds::HANDLE_NIL);
+  timing_.ObserveWrite(SteadyNs() - begin_ns, writer->get_topic()->get_name().c_str());
   if (rc == ReturnCode_t::RETCODE_OK) return true;
   if (publish_errors_++ == 0) {
     Log(LogLevel::kError,
@@ -548,6 +560,7 @@ void Worker::PublishStatus(std::int64_t now_ns) {
   status_.state_restore_refused = state_restore_refused_;
   status_.state_saves = saver_ != nullptr ? saver_->saves() : 0;
   status_.state_save_errors = saver_ != nullptr ? saver_->save_errors() : 0;
+  timing_.Close(now_ns, &status_.timing);
   dds::ToMsg(status_, &status_msg_);
   // Ready once the first status is out: the participant is up and the worker turning.
   if (Write(entities_.status, &status_msg_)) health_.MarkReady();

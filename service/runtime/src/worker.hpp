@@ -26,6 +26,7 @@
 #include "imupos/runtime/state_saver.hpp"
 #include "listeners.hpp"
 #include "metrics.hpp"
+#include "worker_timing.hpp"
 
 namespace imupos::runtime {
 
@@ -160,7 +161,9 @@ class Worker {
   std::vector<eprosima::fastdds::dds::DataReader*> input_readers_;  // reused per status
   HealthFiles health_;  // health.heartbeat_file, health.ready_file
   MetricsExporter* const metrics_;
-  WorkerLatency latency_;  // worker only; copied to metrics_ with each status
+  WorkerLatency latency_;    // worker only; copied to metrics_ with each status
+  WorkerTiming timing_;      // the status's TimingSplit, one status period at a time
+  std::int64_t pop_ns_ = 0;  // when the worker last took readings off the queue
 };
 
 }  // namespace imupos::runtime

@@ -47,6 +47,26 @@ struct DeviceStatus {
   std::uint64_t outage_readings = 0;
 };
 
+// One stage of the worker's latency split, over one status period (seconds).
+struct StageTiming {
+  double mean_s = 0.0;
+  double p99_s = 0.0;  // to within 25 % (the upper edge of a bucket a quarter octave wide)
+  double max_s = 0.0;
+};
+
+// Where the worker's time went in the last status period (imupos/status TimingSplit).
+struct TimingSplit {
+  double period_s = 0.0;
+  std::uint64_t readings = 0;
+  StageTiming dds_in;     // source timestamp to the listener (wall clocks)
+  StageTiming queue;      // listener to the worker's pop
+  StageTiming estimator;  // the Step
+  StageTiming dds_out;    // outputs converted and written
+  double write_max_s = 0.0;
+  std::string write_max_topic;  // at most 31 characters
+  double pass_max_s = 0.0;      // longest time away from the queue
+};
+
 // The whole service. Totals cover every device ever seen, released ones included.
 struct ServiceStatus {
   std::string service_id;
@@ -82,6 +102,7 @@ struct ServiceStatus {
   std::uint64_t ros2_rejected_bad_stamp = 0;
   std::uint64_t ros2_rejected_no_gyro = 0;
   std::uint64_t ros2_rejected_no_accel = 0;
+  TimingSplit timing;                 // the worker's last status period
   std::vector<DeviceStatus> devices;  // every device held, by device_id; at most kMaxStatusDevices
 };
 

@@ -31,6 +31,9 @@ struct QueuedSample {
   std::uint64_t seq = 0;
   core::ImuSample sample;
   std::int64_t received_ns = 0;  // steady clock when the listener took it
+  // Its message's DDS transit: the listener's wall clock minus the writer's source timestamp
+  // (the status's TimingSplit::dds_in).
+  std::int64_t transit_ns = 0;
   // Not a reading: `writer` left DDS (its reader side was unmatched); the devices it owned may be
   // taken over by another writer at once.
   bool writer_gone = false;
