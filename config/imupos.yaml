@@ -460,6 +460,13 @@ service:
   # Unit: readings. Range: [16, 4194304].
   queue_capacity: 16384
 
+  # When the hand-over queue is empty the worker keeps polling it this long before it sleeps: a
+  # reading that comes meanwhile is taken without a thread wake-up (lower latency), at the cost of
+  # a core busy for up to this long after each pass. 0: it sleeps at once.
+  # docs/performance.md, "Latency": what a spin buys on this machine, measured against none.
+  # Unit: us. Range: [0, 10000].
+  worker_spin_us: 0
+
   # Largest number of devices served at once, each with its own estimator.
   # Unit: devices. Range: [1, 100000].
   max_devices: 64

@@ -2,7 +2,7 @@
 // Fast DDS relay (imupos-bench-relay) measured in the same run, same QoS and transport.
 //
 //   imupos-bench-latency --transport shm|udp --rate HZ|max [--count N] [--skip N] [--rounds R]
-//                        [--smoke] [--work DIR] [--security-dir DIR]
+//                        [--smoke] [--work DIR] [--security-dir DIR] [--spin-us US]
 //
 // This process is the probe: it publishes one device on imupos/imu (a simulated BMI-class
 // recording at 1 kHz device time, rest and motion, so the estimator does its real work) and
@@ -22,6 +22,9 @@
 // --security-dir DIR (scripts/security.sh) adds a fourth target, the service with DDS Security
 // (identity service; the probe's participant secured too, identity probe): the cost of security
 // as secured_ratio_* = secured service / open service, in the same run (docs/security.md).
+// --spin-us US adds the service with service.worker_spin_us = US (the worker polls the empty
+// queue that long before it sleeps): spin_ratio_* against the relay, spin_vs_service_* against
+// the service without it.
 // Ends with `RESULT {json}`: p50/p90/p99/max of each target and the ratios service/relay.
 // Exit codes: 0 measured, 1 a target failed (no match, no pose, bad exit), 2 bad arguments.
 #include <sys/stat.h>
@@ -206,6 +209,7 @@ ib::Json Stats(const Target& t, const std::string& prefix, ib::Json* json,
 constexpr const char* kUsage =
     "usage: imupos-bench-latency --transport shm|udp --rate HZ|max [--count N] [--skip N]\n"
     "                            [--rounds R] [--smoke] [--work DIR] [--security-dir DIR]\n"
+    "                            [--spin-us US]\n"
     "\n"
     "Sample-to-pose latency of imupos-service against a bare Fast DDS relay and the relay\n"
     "with the service's thread hand-off, measured in alternation in the same run\n"
@@ -220,6 +224,7 @@ struct Args {
   long count = -1, skip = -1, rounds = -1;  // -1: the mode's default
   std::string work = "/tmp/imupos-bench-latency";
   std::string security_dir;  // empty: no secured target
+  long spin_us = 0;          // > 0: a target with service.worker_spin_us this long
 };
 
 void DefineOptions(CLI::App& app, Args* a) {
@@ -258,6 +263,11 @@ void DefineOptions(CLI::App& app, Args* a) {
                  "also measure the service secured (docs/security.md): DIR made by "
                  "scripts/security.sh, the service's identity service and the probe's probe")
       ->type_name("DIR");
+  cli::AddInt(app, "--spin-us", &a->spin_us, 0, 10000,
+              "also measure the service with service.worker_spin_us = US (the worker polls the "
+              "empty queue this long before it sleeps): ratios spin_* against the relay and the "
+              "service without spin, same run")
+      ->type_name("US");
   app.footer(
       "Exit codes: 0 measured, 1 a target failed (no match, no pose, bad exit), 2 bad "
       "arguments.");
@@ -291,12 +301,19 @@ int Run(const Args& args) {
     cfg << "service:\n  dds_profile: " << dds_profile << "\n  log_level: warn\n"
         << ib::SecuritySection(args.security_dir);
   }
+  const bool spin = args.spin_us > 0;
+  const std::string spin_config_path = work + "/service_spin_" + transport + ".yaml";
+  if (spin) {
+    std::ofstream cfg(spin_config_path);
+    cfg << "service:\n  dds_profile: " << dds_profile << "\n  log_level: warn\n"
+        << "  worker_spin_us: " << args.spin_us << "\n";
+  }
   const idds::SecurityFiles probe_security =
       secure ? idds::SecurityFilesInDir(args.security_dir, "probe") : idds::SecurityFiles{};
   idds::LoadQosProfiles(idds::DefaultQosFile());
   const auto rec = ib::RealisticRecording(1000.0);
 
-  std::vector<Target> targets(secure ? 4 : 3);
+  std::vector<Target> targets(3 + (secure ? 1 : 0) + (spin ? 1 : 0));
   targets[0].name = "service";
   targets[0].service = true;
   targets[0].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", config_path};
@@ -309,6 +326,12 @@ int Run(const Args& args) {
     targets[3].service = true;
     targets[3].secured = true;
     targets[3].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", secured_config_path};
+  }
+  const std::size_t spin_index = targets.size() - 1;
+  if (spin) {
+    targets[spin_index].name = "service_spin";
+    targets[spin_index].service = true;
+    targets[spin_index].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", spin_config_path};
   }
 
   int failures = 0;
@@ -368,6 +391,7 @@ int Run(const Args& args) {
   Stats(targets[1], "relay_", &json, &x);
   Stats(targets[2], "handoff_", &json, &x);
   if (secure) Stats(targets[3], "secured_", &json, &x);
+  if (spin) Stats(targets[spin_index], "spin_", &json, &x);
   auto ratio = [&](const std::string& a, const std::string& b) {
     return x[b] > 0.0 ? x[a] / x[b] : 0.0;
   };
@@ -382,6 +406,14 @@ int Run(const Args& args) {
     json.Add("secured_ratio_p50", ratio("secured_p50", "p50"))
         .Add("secured_ratio_p90", ratio("secured_p90", "p90"))
         .Add("secured_ratio_p99", ratio("secured_p99", "p99"));
+  }
+  if (spin) {
+    // The worker's bounded spin against the relay, and against the service without it.
+    json.Add("spin_us", static_cast<std::int64_t>(args.spin_us))
+        .Add("spin_ratio_p50", ratio("spin_p50", "relay_p50"))
+        .Add("spin_ratio_p99", ratio("spin_p99", "relay_p99"))
+        .Add("spin_vs_service_p50", ratio("spin_p50", "p50"))
+        .Add("spin_vs_service_p99", ratio("spin_p99", "p99"));
   }
   json.Add("target_p50", 1.10)
       .Add("target_p99", 1.25)

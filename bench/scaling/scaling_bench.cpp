@@ -128,7 +128,22 @@ class StatusKeeper : public fdds::DataReaderListener {
       if (!info_.valid_data) continue;
       last_ = status_;
       ++count_;
+      Worst(status_.timing());
     }
+  }
+  // The worst of every status's timing split so far (the stall a run had, wherever it fell).
+  struct WorstTiming {
+    double write_max_s = 0.0;
+    std::string write_max_topic;
+    double pass_max_s = 0.0;
+    double queue_p99_s = 0.0, queue_max_s = 0.0;
+    double estimator_p99_s = 0.0, estimator_max_s = 0.0;
+    double dds_out_p99_s = 0.0, dds_out_max_s = 0.0;
+    double dds_in_p99_s = 0.0, dds_in_max_s = 0.0;
+  };
+  WorstTiming worst() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return worst_;
   }
   std::uint64_t count() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -140,10 +155,28 @@ class StatusKeeper : public fdds::DataReaderListener {
   }
 
  private:
+  void Worst(const msg::TimingSplit& t) {
+    WorstTiming& w = worst_;
+    if (t.write_max_s() > w.write_max_s) {
+      w.write_max_s = t.write_max_s();
+      w.write_max_topic = t.write_max_topic().to_string();
+    }
+    w.pass_max_s = std::max(w.pass_max_s, t.pass_max_s());
+    w.queue_p99_s = std::max(w.queue_p99_s, t.queue().p99_s());
+    w.queue_max_s = std::max(w.queue_max_s, t.queue().max_s());
+    w.estimator_p99_s = std::max(w.estimator_p99_s, t.estimator().p99_s());
+    w.estimator_max_s = std::max(w.estimator_max_s, t.estimator().max_s());
+    w.dds_out_p99_s = std::max(w.dds_out_p99_s, t.dds_out().p99_s());
+    w.dds_out_max_s = std::max(w.dds_out_max_s, t.dds_out().max_s());
+    w.dds_in_p99_s = std::max(w.dds_in_p99_s, t.dds_in().p99_s());
+    w.dds_in_max_s = std::max(w.dds_in_max_s, t.dds_in().max_s());
+  }
+
   std::mutex mutex_;
   msg::ServiceStatus status_, last_;
   fdds::SampleInfo info_;
   std::uint64_t count_ = 0;
+  WorstTiming worst_;
 };
 
 struct Settings {
@@ -169,6 +202,7 @@ struct Point {
   std::string why;  // the first reason it failed
   std::uint64_t sent = 0, poses = 0;
   msg::ServiceStatus status;
+  StatusKeeper::WorstTiming timing;  // the worst of the run's statuses
   bool kept_pace = false;
   double publish_s = 0.0;
   double service_cpu_pct = 0.0, bench_cpu_pct = 0.0;
@@ -325,6 +359,7 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
       pt.rss_after = ib::ProcRssBytes(service.pid());
       pt.poses = poses.total();
       pt.status = status.last();
+      pt.timing = status.worst();
       pose_reader->set_listener(nullptr);
       status_reader->set_listener(nullptr);
     }
@@ -367,6 +402,16 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
       static_cast<unsigned long long>(s.dds_samples_lost()), pt.service_cpu_pct, pt.bench_cpu_pct,
       (pt.rss_after - pt.rss_before) / static_cast<double>(n), pt.publish_s, pt.pass ? "" : " -- ",
       pt.why.c_str());
+  if (!st.relay) {
+    const StatusKeeper::WorstTiming& w = pt.timing;
+    std::printf(
+        "       worker (worst status), p99/max ms: dds in %.3f/%.3f, queue %.3f/%.3f, estimator "
+        "%.4f/%.3f, dds out %.3f/%.3f; longest write %.3f ms (%s), longest pass %.3f ms\n",
+        w.dds_in_p99_s * 1e3, w.dds_in_max_s * 1e3, w.queue_p99_s * 1e3, w.queue_max_s * 1e3,
+        w.estimator_p99_s * 1e3, w.estimator_max_s * 1e3, w.dds_out_p99_s * 1e3,
+        w.dds_out_max_s * 1e3, w.write_max_s * 1e3,
+        w.write_max_topic.empty() ? "none" : w.write_max_topic.c_str(), w.pass_max_s * 1e3);
+  }
   std::fflush(stdout);
   return pt;
 }
@@ -387,7 +432,18 @@ ib::Json PointJson(const Point& p) {
       .Add("bench_cpu_pct", p.bench_cpu_pct)
       .Add("rss_per_device_bytes", (p.rss_after - p.rss_before) / static_cast<double>(p.devices))
       .Add("rss_after_bytes", p.rss_after)
-      .Add("shm_files_left", static_cast<std::uint64_t>(p.shm_left));
+      .Add("shm_files_left", static_cast<std::uint64_t>(p.shm_left))
+      .Add("worker_write_max_s", p.timing.write_max_s)
+      .Add("worker_write_max_topic", p.timing.write_max_topic)
+      .Add("worker_pass_max_s", p.timing.pass_max_s)
+      .Add("worker_queue_p99_s", p.timing.queue_p99_s)
+      .Add("worker_queue_max_s", p.timing.queue_max_s)
+      .Add("worker_estimator_p99_s", p.timing.estimator_p99_s)
+      .Add("worker_estimator_max_s", p.timing.estimator_max_s)
+      .Add("worker_dds_out_p99_s", p.timing.dds_out_p99_s)
+      .Add("worker_dds_out_max_s", p.timing.dds_out_max_s)
+      .Add("worker_dds_in_p99_s", p.timing.dds_in_p99_s)
+      .Add("worker_dds_in_max_s", p.timing.dds_in_max_s);
   return j;
 }
 

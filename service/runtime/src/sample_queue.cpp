@@ -71,10 +71,22 @@ std::size_t SampleQueue::PushMany(const QueuedSample* entries, std::size_t count
 }
 
 std::size_t SampleQueue::PopUntil(std::vector<QueuedSample>* out,
-                                  std::chrono::steady_clock::time_point deadline) {
+                                  std::chrono::steady_clock::time_point deadline,
+                                  std::chrono::nanoseconds spin) {
+  if (spin > std::chrono::nanoseconds::zero() && depth_.load(std::memory_order_acquire) == 0) {
+    const auto spin_end = std::min(deadline, std::chrono::steady_clock::now() + spin);
+    while (depth_.load(std::memory_order_acquire) == 0 &&
+           !woken_hint_.load(std::memory_order_acquire) &&
+           std::chrono::steady_clock::now() < spin_end) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   ready_.wait_until(lock, deadline, [this] { return !ring_.empty() || woken_; });
   woken_ = false;
+  woken_hint_.store(false, std::memory_order_relaxed);
   const std::size_t n = std::min(ring_.size(), out->size());
   for (std::size_t i = 0; i < n; ++i) {
     QueuedSample& entry = (*out)[i];
@@ -104,6 +116,7 @@ void SampleQueue::Wake() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     woken_ = true;
+    woken_hint_.store(true, std::memory_order_release);
   }
   ready_.notify_one();
 }

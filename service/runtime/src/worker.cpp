@@ -108,6 +108,7 @@ Worker::Worker(const config::Config& config, const ServiceOptions& options, Samp
       entities_(entities),
       start_ns_(SteadyNs()),
       pop_buffer_(kPopBatch),
+      spin_(std::chrono::microseconds(config.service.worker_spin_us)),
       pose_single_(config.service.pose_output != "pose_batch"),
       pose_batch_max_(static_cast<std::size_t>(std::max(1, config.service.pose_batch_max))),
       registry_(RegistryConfigOf(config.service)),
@@ -139,7 +140,7 @@ void Worker::Run(const std::atomic<bool>& stop) {
   std::int64_t next_status_ns = SteadyNs() + status_period_ns_;
   while (!stop.load()) {
     const std::size_t n =
-        queue_->PopUntil(&pop_buffer_, std::min(next_housekeeping, next_liveliness));
+        queue_->PopUntil(&pop_buffer_, std::min(next_housekeeping, next_liveliness), spin_);
     pop_ns_ = SteadyNs();
     for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
     if (commands_ != nullptr && commands_->pending()) HandleCommands();

@@ -141,6 +141,7 @@ class Worker {
   const std::int64_t start_ns_;
 
   std::vector<QueuedSample> pop_buffer_;
+  const std::chrono::nanoseconds spin_;    // service.worker_spin_us
   const bool pose_single_;                 // service.pose_output writes imupos/pose
   const std::size_t pose_batch_max_;       // service.pose_batch_max
   std::vector<std::size_t> pose_batched_;  // slots whose batch got a pose since the last flush

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "imupos/runtime/output_policy.hpp"
@@ -63,6 +64,49 @@ TEST(SampleQueue, WakeEndsTheWait) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(q.PopUntil(&out, start + std::chrono::seconds(5)), 0u);
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+}
+
+// service.worker_spin_us: a reading pushed while the worker polls the empty ring is taken at
+// once, and Wake() ends the poll too (a command waits for no spin).
+TEST(SampleQueue, AReadingPushedWhileTheWorkerSpinsIsTakenBeforeTheSpinEnds) {
+  SampleQueue q(16);
+  std::vector<QueuedSample> out(8);
+  const auto spin = std::chrono::seconds(30);
+  const auto begin = std::chrono::steady_clock::now();
+  std::thread pusher([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    q.Push(Entry(7));
+  });
+  const std::size_t n = q.PopUntil(&out, begin + std::chrono::seconds(60), spin);
+  pusher.join();
+  ASSERT_EQ(n, 1u);
+  EXPECT_EQ(out[0].seq, 7u);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, spin) << "the spin ran out first";
+}
+
+TEST(SampleQueue, WakeEndsASpinWithNothingTaken) {
+  SampleQueue q(16);
+  std::vector<QueuedSample> out(8);
+  const auto spin = std::chrono::seconds(30);
+  const auto begin = std::chrono::steady_clock::now();
+  std::thread waker([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    q.Wake();
+  });
+  const std::size_t n = q.PopUntil(&out, begin + std::chrono::seconds(60), spin);
+  waker.join();
+  EXPECT_EQ(n, 0u);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, spin) << "Wake() did not end the spin";
+}
+
+TEST(SampleQueue, ASpinNeverOutlastsTheDeadline) {
+  SampleQueue q(16);
+  std::vector<QueuedSample> out(8);
+  const auto begin = std::chrono::steady_clock::now();
+  const auto deadline = begin + std::chrono::milliseconds(50);
+  EXPECT_EQ(q.PopUntil(&out, deadline, std::chrono::seconds(30)), 0u);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(30));
+  EXPECT_GE(std::chrono::steady_clock::now(), deadline);
 }
 
 TEST(DeviceKey, BoundedAndComparable) {

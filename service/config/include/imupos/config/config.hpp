@@ -28,6 +28,8 @@ struct ServiceConfig {
   std::int32_t max_devices = 64;
   // Hand-over queue entries (readings) between the DDS threads and the worker.
   std::int32_t queue_capacity = 16384;
+  // How long the worker polls the empty queue before it sleeps (us; 0: it sleeps at once).
+  std::int32_t worker_spin_us = 0;
   // Memory one device's estimator may hold (MiB): caps 1024 devices at 1 GiB.
   double device_memory_mb = 1.0;
   double stale_after_s = 2.0;  // a device silent this long is reported stale

@@ -56,8 +56,11 @@ class SampleQueue {
 
   // Worker side: moves up to out->size() entries into out, waiting until at least one is there or
   // deadline passes (or Wake() is called). Returns how many were moved.
+  // spin: how long to poll the empty ring (no lock, no sleep) before waiting on the condition
+  // variable; a reading pushed meanwhile is taken without a wake-up.
   std::size_t PopUntil(std::vector<QueuedSample>* out,
-                       std::chrono::steady_clock::time_point deadline);
+                       std::chrono::steady_clock::time_point deadline,
+                       std::chrono::nanoseconds spin = std::chrono::nanoseconds::zero());
   void Wake();
 
   std::uint64_t overflow_count() const noexcept {
@@ -86,6 +89,7 @@ class SampleQueue {
   std::size_t active_buckets_ = 0;      // buckets with readings queued
   std::vector<std::uint32_t> pending_;  // buckets that may hold drops not yet handed over
   bool woken_ = false;
+  std::atomic<bool> woken_hint_{false};  // woken_, for a spinning PopUntil (no lock)
   std::mutex mutex_;
   std::condition_variable ready_;
   std::atomic<std::uint64_t> overflow_{0};
