@@ -433,6 +433,19 @@ service:
   # Range: a name of a-z, 0-9 and _.
   dds_profile: "network"
 
+  # The only interfaces the service's DDS traffic over UDP may use, by address (192.168.1.20,
+  # 127.0.0.1): no UDP socket is bound, no multicast group joined and no locator announced on any
+  # other; shared memory is not affected. Applies to a profile whose UDPv4 transport has no
+  # allow-list of its own (network, network_udp); each address must be on an interface of this host
+  # when the service starts. Empty: the profile's own choice (network: every interface).
+  # Use it wherever the host has interfaces DDS must not reach, above all with host networking: the
+  # address of the network the devices are on, and 127.0.0.1 for clients on this host. The clients
+  # take the same list (--dds-interfaces). A bad address stops the service at load (this key) or at
+  # start (an address no interface of this host has), never silently: Fast DDS itself would drop it
+  # without a word. docs/security.md, "Network exposure".
+  # Range: IPv4 addresses of this host, comma-separated, or empty.
+  dds_interfaces: ""
+
   # DDS ownership strength of the service's pose, bias and stillness writers: of several services
   # on one domain, subscribers take each device's outputs from the strongest one alive (hot
   # standby; equal strengths: the lower writer GUID).

@@ -34,6 +34,7 @@ add_executable(imupos_unit_tests
   core/estimator_test.cpp
   cli/program_test.cpp
   cli/command_line_test.cpp
+  cli/interface_addresses_test.cpp
   csv/csv_test.cpp
   support/loopback_guard_test.cpp)
 target_include_directories(imupos_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)

@@ -471,6 +471,21 @@ std::vector<Entry> MakeEntries() {
                  "imupos_participant_<name> of the QoS file. Shipped: network (shared memory and "
                  "UDP on every interface), network_udp (UDP only, for containers), loopback and "
                  "loopback_udp (this host only: tests, benchmarks, a one-machine demo)."),
+      CheckedText(
+          "service.dds_interfaces", kService, &ServiceConfig::dds_interfaces,
+          "IPv4 addresses of this host, comma-separated, or empty",
+          [](const std::string& value) -> std::optional<std::string> {
+            std::vector<std::string> addresses;
+            const std::string broken = cli::ParseInterfaceAddresses(value, &addresses);
+            if (broken.empty()) return std::nullopt;
+            return "must be " + cli::InterfaceAddressesRule() + ": " + broken;
+          },
+          "The only interfaces the service's DDS traffic over UDP may use, by address "
+          "(192.168.1.20, 127.0.0.1): no UDP socket is bound, no multicast group joined and no "
+          "locator announced on any other; shared memory is not affected. Applies to a profile "
+          "whose UDPv4 transport has no allow-list of its own (network, network_udp); each "
+          "address must be on an interface of this host when the service starts. Empty: the "
+          "profile's own choice (network: every interface)."),
       Integer("service.ownership_strength", kService, &ServiceConfig::ownership_strength,
               Between(0, 1000000), "",
               "DDS ownership strength of the service's pose, bias and stillness writers: of "
@@ -732,5 +747,11 @@ bool operator==(const Config& a, const Config& b) {
 }
 
 bool operator!=(const Config& a, const Config& b) { return !(a == b); }
+
+std::vector<std::string> DdsInterfaces(const ServiceConfig& service) {
+  std::vector<std::string> addresses;
+  if (!cli::ParseInterfaceAddresses(service.dds_interfaces, &addresses).empty()) return {};
+  return addresses;
+}
 
 }  // namespace imupos::config

@@ -336,6 +336,26 @@ TEST(ConfigLoad, StringKeyTakesAnyTextOrNothing) {
   EXPECT_EQ(empty.config.service.qos_profile_file, "");
 }
 
+TEST(ConfigLoad, DdsInterfacesTakeIpv4AddressesAndRefuseAnythingElseNamingKeyValueAndRule) {
+  const LoadResult loaded = LoadString("service:\n  dds_interfaces: 192.168.1.20, 127.0.0.1\n");
+  ASSERT_TRUE(loaded.ok) << DescribeErrors(loaded);
+  EXPECT_EQ(DdsInterfaces(loaded.config.service),
+            (std::vector<std::string>{"192.168.1.20", "127.0.0.1"}));
+  EXPECT_TRUE(DdsInterfaces(Config{}.service).empty()) << "the default is no allow-list";
+  const std::string rule =
+      ": must be IPv4 addresses of this host's interfaces (a.b.c.d, not 0.0.0.0, multicast or "
+      "broadcast), comma-separated, or empty: ";
+  EXPECT_EQ(
+      ErrorsOf("service:\n  dds_interfaces: eth0\n"),
+      Errors{"service.dds_interfaces = eth0" + rule + "'eth0' is not an IPv4 address a.b.c.d"});
+  EXPECT_EQ(ErrorsOf("service:\n  dds_interfaces: 10.0.0.1, 0.0.0.0\n"),
+            Errors{"service.dds_interfaces = 10.0.0.1, 0.0.0.0" + rule +
+                   "'0.0.0.0' is every interface, not one"});
+  EXPECT_EQ(ErrorsOf("service:\n  dds_interfaces: 239.255.0.1\n"),
+            Errors{"service.dds_interfaces = 239.255.0.1" + rule +
+                   "'239.255.0.1' is a multicast address"});
+}
+
 TEST(ConfigErrors, DescribeWritesOneErrorPerLine) {
   const LoadResult result = LoadString("a: 1\nb: 2\n");
   EXPECT_EQ(DescribeErrors(result), "a: unknown key\nb: unknown key\n");

@@ -48,7 +48,8 @@ std::string NonDefaultValue(const KeySpec& spec) {
       candidates = spec.choices;
       break;
     case ValueType::kString:
-      candidates = {"\"/opt/imupos/qos \\\"test\\\" #1.xml\"", "other", "127.0.0.1:9465"};
+      candidates = {"\"/opt/imupos/qos \\\"test\\\" #1.xml\"", "other", "127.0.0.1:9465",
+                    "\"127.0.0.1, 10.0.0.1\""};
       break;
   }
   for (const std::string& candidate : candidates) {

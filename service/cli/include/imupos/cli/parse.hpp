@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace imupos::cli {
 
@@ -20,5 +21,17 @@ constexpr long kMaxDomainId = 232;
 bool ParseDomainId(const std::string& text, long* id);
 // What ParseDomainId asks for, for messages: "an integer in [0, 232]".
 std::string DomainIdRule();
+
+// A DDS interface allow-list (service.dds_interfaces, the clients' --dds-interfaces;
+// docs/security.md, "Network exposure"): IPv4 addresses in dotted decimal, comma-separated, white
+// space around each ignored ("192.168.1.20, 127.0.0.1"). Each must be a unicast address an
+// interface can hold: not 0.0.0.0 (every interface: the opposite of a list), not multicast
+// (224.0.0.0/4), not 255.255.255.255, and none twice. Empty (or white space) text is the empty
+// list. On success returns empty and sets *addresses; otherwise returns what is wrong, naming the
+// entry ("'10.0.0.300' is not an IPv4 address a.b.c.d"), and leaves *addresses untouched. Whether
+// the host has each address is the DDS layer's check, when the participant is made.
+std::string ParseInterfaceAddresses(const std::string& text, std::vector<std::string>* addresses);
+// The rule, for messages and the key table: "IPv4 addresses of this host, comma-separated ...".
+std::string InterfaceAddressesRule();
 
 }  // namespace imupos::cli

@@ -19,6 +19,10 @@ struct ServiceConfig {
   // Participant profile imupos_participant_<dds_profile> of that file: network, network_udp,
   // loopback or loopback_udp (imupos::dds::kDdsProfile*), or one of the file's own.
   std::string dds_profile = "network";
+  // The interfaces (IPv4 addresses of this host, comma-separated) DDS's UDP may use: applied as
+  // the interface allow-list of that profile's UDPv4 transport (docs/security.md, "Network
+  // exposure"). Empty: the profile's own choice (network: every interface).
+  std::string dds_interfaces;
   // Hot standby: several services on one domain, the subscribers taking each device's pose, bias
   // and stillness from the strongest alive one (DDS EXCLUSIVE ownership): this service's
   // ownership strength, and the liveliness lease its writers promise (a dead one is passed over
@@ -109,6 +113,10 @@ struct Config {
   HealthConfig health;
   MetricsConfig metrics;
 };
+
+// The addresses of service.dds_interfaces, in order (empty: no allow-list). A loaded Config always
+// parses; text set in code that does not is an empty list.
+std::vector<std::string> DdsInterfaces(const ServiceConfig& service);
 
 // One entry of ros2.devices.
 struct Ros2Device {
