@@ -3,6 +3,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fstream>
 
+#include "imupos/dds/interfaces.hpp"
+
 namespace imupos::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -46,7 +48,8 @@ void ThrowIfAny(const std::vector<std::string>& problems) {
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& dds_profile, const std::string& name,
-                         const SecurityFiles& security) {
+                         const SecurityFiles& security,
+                         const std::vector<std::string>& interfaces) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // The participant profile of the loaded file, by name: Fast DDS makes a profile marked
   // is_default_profile the default only when it comes from load_profiles() (the environment's
@@ -59,6 +62,17 @@ Participant::Participant(int domain_id, const std::string& dds_profile, const st
                    " in the loaded XML profiles");
   }
   qos.name(name);
+  if (!interfaces.empty()) {
+    const std::vector<std::string> problems =
+        CheckInterfaceAllowList(interfaces, dds_profile, qos, HostIpv4Addresses());
+    if (!problems.empty()) {
+      std::string message = "DDS interfaces:";
+      for (const std::string& problem : problems)
+        message += (problems.size() > 1 ? "\n  " : " ") + problem;
+      throw DdsError(message);
+    }
+    ApplyInterfaceAllowList(interfaces, &qos);
+  }
   if (security.enabled) {
     ThrowIfAny(CheckSecurityFiles(security));
     ThrowIfAny(VerifySecurityFiles(security));

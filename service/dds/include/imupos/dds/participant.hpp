@@ -17,6 +17,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "imupos/dds/security.hpp"
 
@@ -96,9 +97,11 @@ class Participant {
   // name in discovery. Throws DdsError when the participant cannot be created (no such profile,
   // no network, ...). security: DDS Security's files (security.hpp), enabled or not; when
   // enabled, a file that is missing, unreadable or does not verify is named in the DdsError
-  // before Fast DDS is asked.
+  // before Fast DDS is asked. interfaces: the IPv4 addresses of this host its UDP may use
+  // (interfaces.hpp; empty: the profile's own choice); an address the host does not have, or a
+  // profile it cannot apply to, is named in the DdsError.
   Participant(int domain_id, const std::string& dds_profile, const std::string& name,
-              const SecurityFiles& security = {});
+              const SecurityFiles& security = {}, const std::vector<std::string>& interfaces = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
