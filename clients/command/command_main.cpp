@@ -130,7 +130,8 @@ int Run(const Options& o) {
   try {
     dds::LoadQosProfiles(o.dds.qos.empty() ? dds::DefaultQosFile() : o.dds.qos);
     participant.emplace(static_cast<int>(o.dds.domain), o.dds.dds_profile, "imupos-command",
-                        imupos::clients::SecurityFilesOf(o.dds.security));
+                        imupos::clients::SecurityFilesOf(o.dds.security),
+                        imupos::clients::InterfacesOf(o.dds));
     dds::Participant& p = *participant;
     // The reply reader first: an answer to the command must find it there.
     reader = p.MakeReader(p.MakeTopic(dds::kCommandReplyTopic, new msg::CommandReplyPubSubType()),

@@ -1,5 +1,6 @@
 #include "common/dds_options.hpp"
 
+#include "imupos/cli/parse.hpp"
 #include "imupos/cli/program.hpp"
 #include "imupos/dds/convert.hpp"
 
@@ -15,6 +16,17 @@ void AddDdsOptions(CLI::App& app, DdsOptions* options) {
                  "(docs/topics.md)")
       ->type_name("NAME")
       ->capture_default_str();
+  app.add_option("--dds-interfaces", options->interfaces,
+                 "IPv4 addresses of this host, comma-separated: the only interfaces the DDS "
+                 "traffic over UDP may use (default: the profile's own choice; docs/security.md)")
+      ->type_name("ADDRESSES")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            std::vector<std::string> addresses;
+            const std::string broken = cli::ParseInterfaceAddresses(value, &addresses);
+            return broken.empty() ? broken : cli::InterfaceAddressesRule() + ": " + broken;
+          },
+          ""));
   SecurityOptions& security = options->security;
   const std::string group = "DDS Security (docs/security.md; none: an open participant)";
   CLI::Option* dir =
@@ -69,6 +81,16 @@ dds::SecurityFiles SecurityFilesOf(const SecurityOptions& options) {
                           missing + " missing");
   }
   return resolved;
+}
+
+std::vector<std::string> InterfacesOf(const DdsOptions& options) {
+  std::vector<std::string> addresses;
+  const std::string broken = cli::ParseInterfaceAddresses(options.interfaces, &addresses);
+  if (!broken.empty()) {
+    throw cli::UsageError("--dds-interfaces " + options.interfaces + ": " +
+                          cli::InterfaceAddressesRule() + ": " + broken);
+  }
+  return addresses;
 }
 
 CLI::Option* AddDeviceId(CLI::App& app, const std::string& name, std::string* value,

@@ -1,8 +1,9 @@
-// The DDS options every client takes: --domain, --qos, --dds-profile (docs/usage.md) and DDS
-// Security's files (docs/security.md).
+// The DDS options every client takes: --domain, --qos, --dds-profile, --dds-interfaces
+// (docs/usage.md) and DDS Security's files (docs/security.md).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "imupos/cli/command_line.hpp"
 #include "imupos/dds/participant.hpp"
@@ -26,12 +27,19 @@ struct DdsOptions {
   long domain = 0;
   std::string qos;  // empty: the shipped QoS file
   std::string dds_profile = dds::kDdsProfileNetwork;
+  // --dds-interfaces: IPv4 addresses of this host, comma-separated, the only interfaces the
+  // participant's UDP may use (docs/security.md, "Network exposure"); empty: the profile's own.
+  std::string interfaces;
   SecurityOptions security;
 };
 
-// Declares --domain, --qos, --dds-profile and the DDS Security options on a client's command
-// line.
+// Declares --domain, --qos, --dds-profile, --dds-interfaces and the DDS Security options on a
+// client's command line.
 void AddDdsOptions(CLI::App& app, DdsOptions* options);
+
+// The addresses of --dds-interfaces, for dds::Participant (checked when the command line is
+// parsed, so never a bad one).
+std::vector<std::string> InterfacesOf(const DdsOptions& options);
 
 // The files the participant takes (dds::SecurityFilesInDir, then the explicit ones over them).
 // Throws cli::UsageError naming what is missing when security is asked for but a file is not

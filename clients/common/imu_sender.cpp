@@ -36,7 +36,8 @@ ImuSender::ImuSender(const ImuSenderOptions& options, const std::vector<std::str
   try {
     dds::LoadQosProfiles(options.dds.qos.empty() ? dds::DefaultQosFile() : options.dds.qos);
     participant_.emplace(static_cast<int>(options.dds.domain), options.dds.dds_profile,
-                         options.participant_name, SecurityFilesOf(options.dds.security));
+                         options.participant_name, SecurityFilesOf(options.dds.security),
+                         InterfacesOf(options.dds));
     dds::Participant& p = *participant_;
     const char* profile = batch_ > 0 ? dds::kProfileImuBatchWriter : dds::kProfileImuWriter;
     fdds::Topic* topic = batch_ > 0

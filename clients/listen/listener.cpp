@@ -97,7 +97,8 @@ Subscriptions::Subscriptions(const Options& options, Store* store, PoseCsv* csv)
   try {
     dds::LoadQosProfiles(options.dds.qos.empty() ? dds::DefaultQosFile() : options.dds.qos);
     participant_.emplace(static_cast<int>(options.dds.domain), options.dds.dds_profile,
-                         "imupos-listen", clients::SecurityFilesOf(options.dds.security));
+                         "imupos-listen", clients::SecurityFilesOf(options.dds.security),
+                         clients::InterfacesOf(options.dds));
     dds::Participant& p = *participant_;
     const auto mask = fdds::StatusMask::data_available();
     if (options.batched) {

@@ -114,7 +114,9 @@ int Run(const Options& o) {
   fdds::DataReader* reader = nullptr;
   try {
     dds::LoadQosProfiles(o.dds.qos.empty() ? dds::DefaultQosFile() : o.dds.qos);
-    participant.emplace(static_cast<int>(o.dds.domain), o.dds.dds_profile, "imupos-status");
+    participant.emplace(static_cast<int>(o.dds.domain), o.dds.dds_profile, "imupos-status",
+                        imupos::clients::SecurityFilesOf(o.dds.security),
+                        imupos::clients::InterfacesOf(o.dds));
     dds::Participant& p = *participant;
     reader = p.MakeReader(p.MakeTopic(dds::kStatusTopic, new msg::ServiceStatusPubSubType()),
                           dds::kProfileStatusReader);

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "imupos/cli/command_line.hpp"
+#include "imupos/cli/parse.hpp"
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/dds/participant.hpp"
@@ -37,7 +38,7 @@ constexpr int kExitDds = 3;
 
 constexpr const char* kUsage =
     "usage: imupos-service [--config FILE] [--domain ID] [--dds-profile NAME] [--service-id NAME]\n"
-    "                      [--log-format text|json] [--print-config]\n"
+    "                      [--dds-interfaces ADDRESSES] [--log-format text|json] [--print-config]\n"
     "\n"
     "Subscribes to IMU samples over DDS and publishes pose, bias, stillness and status per\n"
     "device (docs/topics.md). Runs until SIGINT or SIGTERM.\n";
@@ -47,8 +48,10 @@ const cli::Program kProgram{"imupos-service", kUsage, true};
 
 struct Args {
   std::string config_file;
-  long domain_id = -1;      // -1: service.domain_id
-  std::string dds_profile;  // empty: service.dds_profile
+  long domain_id = -1;         // -1: service.domain_id
+  std::string dds_profile;     // empty: service.dds_profile
+  std::string dds_interfaces;  // when given: replaces service.dds_interfaces
+  bool dds_interfaces_given = false;
   std::string service_id = "imupos";
   std::string log_format = "text";
   bool print_config = false;
@@ -64,6 +67,18 @@ void DefineOptions(CLI::App& app, Args* args) {
                  "network | network_udp | loopback | loopback_udp (or a profile of the QoS "
                  "file's own), overrides service.dds_profile")
       ->type_name("NAME");
+  app.add_option("--dds-interfaces", args->dds_interfaces,
+                 "IPv4 addresses of this host, comma-separated: the only interfaces DDS's UDP "
+                 "may use (\"\": the profile's own choice), overrides service.dds_interfaces")
+      ->type_name("ADDRESSES")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            std::vector<std::string> addresses;
+            const std::string broken = cli::ParseInterfaceAddresses(value, &addresses);
+            return broken.empty() ? broken : cli::InterfaceAddressesRule() + ": " + broken;
+          },
+          ""))
+      ->each([args](const std::string&) { args->dds_interfaces_given = true; });
   app.add_option("--service-id", args->service_id, "key of the imupos/status topic")
       ->type_name("NAME")
       ->capture_default_str();
@@ -111,6 +126,7 @@ bool LoadConfiguration(const Args& args, cfg::Config* config) {
   *config = loaded.config;
   if (args.domain_id >= 0) config->service.domain_id = static_cast<std::int32_t>(args.domain_id);
   if (!args.dds_profile.empty()) config->service.dds_profile = args.dds_profile;
+  if (args.dds_interfaces_given) config->service.dds_interfaces = args.dds_interfaces;
   if (config->service.qos_profile_file.empty()) {
     config->service.qos_profile_file = idds::DefaultQosFile();
   }

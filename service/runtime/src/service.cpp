@@ -51,9 +51,9 @@ class Service::Impl {
         batch_listener_(&queue_),
         commands_(kCommandQueueCapacity),
         command_listener_(&commands_, &queue_) {
-    participant_ =
-        std::make_unique<dds::Participant>(config_.service.domain_id, config_.service.dds_profile,
-                                           "imupos-service", SecurityOf(config_));
+    participant_ = std::make_unique<dds::Participant>(
+        config_.service.domain_id, config_.service.dds_profile, "imupos-service",
+        SecurityOf(config_), config::DdsInterfaces(config_.service));
     if (config_.security.enabled) {
       Log(LogLevel::kInfo, "DDS Security on: identity %s, permissions %s",
           config_.security.identity_certificate.c_str(), config_.security.permissions.c_str());
