@@ -88,4 +88,27 @@ foreach(name
                        RESOURCE_LOCK imupos_integration)
 endforeach()
 
+# Network exposure (docs/security.md): the service and clients restricted to one address with
+# --dds-interfaces, each test in a network namespace it makes itself (skips without root). A
+# binary of its own: each test moves its process into that namespace.
+add_executable(imupos_network_exposure_tests network_exposure_test.cpp)
+target_link_libraries(imupos_network_exposure_tests PRIVATE imupos_itest_common GTest::gtest
+                      GTest::gtest_main imupos::build_flags)
+target_compile_definitions(imupos_network_exposure_tests PRIVATE
+  IMUPOS_SERVICE_EXE="$<TARGET_FILE:imupos-service>"
+  IMUPOS_HEADSET_EXE="$<TARGET_FILE:imupos-headset>"
+  IMUPOS_LISTEN_EXE="$<TARGET_FILE:imupos-listen>"
+  IMUPOS_ITEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+add_dependencies(imupos_network_exposure_tests imupos-service imupos-headset imupos-listen)
+foreach(name
+    RestrictedToOneAddressNothingBindsAnotherAndPosesFlowOverSharedMemory
+    RestrictedToOneAddressNothingBindsAnotherAndPosesFlowOverUdp
+    WithoutAListTheNetworkProfileBindsEveryInterface
+    AnAddressThisHostDoesNotHaveStopsEveryProgramNamingIt)
+  add_test(NAME integration.${name}
+           COMMAND imupos_network_exposure_tests --gtest_filter=*.${name})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
+                       RESOURCE_LOCK imupos_integration)
+endforeach()
+
 imupos_guard_dds_tests()

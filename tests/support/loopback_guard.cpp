@@ -222,6 +222,20 @@ ProcessReport InspectProcess(pid_t pid, bool strict) {
   return report;
 }
 
+std::vector<UdpSocket> UdpSocketsOf(pid_t pid) {
+  const std::string dir = "/proc/" + std::to_string(pid);
+  bool readable = false;
+  const std::set<unsigned long> inodes = SocketInodes(dir, &readable);
+  std::vector<UdpSocket> held;
+  for (const bool ipv6 : {false, true}) {
+    for (const UdpSocket& s :
+         ParseProcNetUdp(ReadFile(dir + (ipv6 ? "/net/udp6" : "/net/udp")), ipv6)) {
+      if (inodes.count(s.inode) != 0) held.push_back(s);
+    }
+  }
+  return held;
+}
+
 std::vector<MulticastGroup> OffLoopbackGroupsOf(pid_t pid) {
   return OffLoopbackGroups(
       ParseProcNetIgmp(ReadFile("/proc/" + std::to_string(pid) + "/net/igmp")));

@@ -60,6 +60,10 @@ struct ProcessReport {
 // network, made by that test, which checks itself that nothing was routed off the host).
 ProcessReport InspectProcess(pid_t pid, bool strict = false);
 
+// The UDP sockets (v4 and v6) a process holds, as its namespace's /proc/PID/net/udp{,6} lists
+// them; empty when it cannot be read.
+std::vector<UdpSocket> UdpSocketsOf(pid_t pid);
+
 // The IPv4 multicast groups of the network namespace of pid (OffLoopbackGroups applied).
 std::vector<MulticastGroup> OffLoopbackGroupsOf(pid_t pid);
 
