@@ -99,16 +99,15 @@ services:
     restart: unless-stopped
 
   # Profile "discovery": a Fast DDS discovery server for networks without multicast. The same
-  # program as `fastdds discovery -i 0 -l 0.0.0.0 -p 11811` (fastdds-tools), without the Python
-  # front end. Server id 0 is the first entry of ROS_DISCOVERY_SERVER. The containers reach it
-  # on the compose network; the port is published on the host's loopback only, so that a
-  # participant on this host can use it and nothing on the network can (real headsets on other
-  # hosts: docs/docker.md, with the security profile of docs/security.md).
+  # program as `fastdds discovery -i 0 -l discovery -p 11811` (fastdds-tools), without the Python
+  # front end. Server id 0 is the first entry of ROS_DISCOVERY_SERVER. It listens on its own name,
+  # which the compose network's DNS resolves to its address on that network: the compose network
+  # only (a container has no other interface but its loopback). Nothing is published on the
+  # host: no ports: here, and the compose checker refuses a DDS or discovery port published
+  # beyond the host's loopback (docs/docker.md, "What is exposed").
   discovery:
     image: *image
     profiles: [discovery]
-    command: ["fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
-    ports:
-      - "127.0.0.1:11811:11811/udp"
+    command: ["fast-discovery-server", "-i", "0", "-l", "discovery", "-p", "11811"]
     healthcheck: *no-healthcheck
     restart: unless-stopped

@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -76,6 +77,23 @@ void CheckKeys(const YAML::Node& map, const std::set<std::string>& allowed,
     if (key.rfind("x-", 0) == 0) continue;  // extension fields are free-form by the spec
     if (allowed.count(key) == 0) Error(where, "unknown key '" + key + "'");
   }
+}
+
+// Whether a container port is one DDS uses: the RTPS ports of every domain (7400 + 250 * domain
+// + offsets below 250, domains 0 to 232) or the port a discovery server's command listens on
+// (fast-discovery-server -p, 11811 when not given).
+bool IsDdsPort(long port, const std::vector<std::string>& command) {
+  if (port >= 7400 && port < 7400 + 250 * 233) return true;
+  if (command.empty() || command[0].find("fast-discovery-server") == std::string::npos) {
+    return false;
+  }
+  long listen = 11811;
+  for (std::size_t i = 1; i + 1 < command.size(); ++i) {
+    if (command[i] == "-p" || command[i] == "--port") {
+      listen = std::strtol(command[i + 1].c_str(), nullptr, 10);
+    }
+  }
+  return port == listen;
 }
 
 struct Service {
@@ -234,15 +252,36 @@ Service ReadService(const std::string& name, const YAML::Node& s, const fs::path
     if (!joined.empty()) svc.profiles = joined;
   }
   if (s["ports"]) {
-    static const std::regex port("^([0-9.]+:)?[0-9]+:[0-9]+(/(udp|tcp))?$");
+    // HOST_ADDRESS:HOST_PORT:CONTAINER_PORT[/udp|/tcp], one port each. Without an address docker
+    // publishes on every interface of the host; a range publishes many ports at once.
+    static const std::regex port("^(([0-9.]+):)?([0-9]+):([0-9]+)(/(udp|tcp))?$");
+    static const std::regex range("^(.*:)?[0-9]+-[0-9]+:[0-9]+-[0-9]+(/(udp|tcp))?$");
+    const std::vector<std::string> command = s["command"] && s["command"].IsSequence()
+                                                 ? s["command"].as<std::vector<std::string>>()
+                                                 : std::vector<std::string>{};
     for (const auto& p : StringList(s["ports"], where + ".ports")) {
-      if (!std::regex_match(p, port)) {
-        Error(where + ".ports", "'" + p + "' is not HOST:CONTAINER[/udp]");
-      } else if (p.rfind("127.", 0) != 0) {
-        // Without an address, docker publishes on every interface of the host.
-        Error(where + ".ports", "'" + p + "' is published beyond the host's loopback (127.x.x.x:)");
+      std::smatch m;
+      if (std::regex_match(p, range)) {
+        Error(where + ".ports", "'" + p +
+                                    "' publishes a range of ports (DDS's RTPS range is "
+                                    "never to be opened on the host)");
+      } else if (!std::regex_match(p, m, port)) {
+        Error(where + ".ports", "'" + p + "' is not HOST_ADDRESS:HOST_PORT:CONTAINER_PORT[/udp]");
+      } else if (m[2].str().rfind("127.", 0) != 0) {
+        const std::string what = IsDdsPort(std::strtol(m[4].str().c_str(), nullptr, 10), command)
+                                     ? "a DDS port (RTPS, or the discovery server's -p)"
+                                     : "a port";
+        Error(where + ".ports", "'" + p + "' publishes " + what +
+                                    " beyond the host's loopback: only 127.x.x.x:PORT:PORT may "
+                                    "be published");
       }
     }
+  }
+  if (s["network_mode"] && s["network_mode"].as<std::string>("") == "host") {
+    Error(where + ".network_mode",
+          "host puts the container's DDS sockets on every interface of the host: the demo keeps "
+          "DDS on the compose network (docs/docker.md: host networking with "
+          "service.dds_interfaces)");
   }
   if (s["stop_grace_period"] && !IsDuration(s["stop_grace_period"].as<std::string>(""))) {
     Error(where + ".stop_grace_period", "must be a duration");

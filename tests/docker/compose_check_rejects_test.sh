@@ -10,11 +10,15 @@ trap 'rm -f "$copy"; cleanup' EXIT
 
 "$IMUPOS_COMPOSE_CHECK" --compose "$compose_file" "${maps[@]}" >/dev/null \
   || fail "the unchanged compose.yaml is rejected"
-Reject() {  # DESCRIPTION SED_EXPRESSION
+Reject() {  # DESCRIPTION SED_EXPRESSION [TEXT THE ERROR MUST HOLD]
   sed "$2" "$compose_file" >"$copy"
   cmp -s "$copy" "$compose_file" && fail "case '$1': the edit changed nothing"
   if "$IMUPOS_COMPOSE_CHECK" --compose "$copy" "${maps[@]}" >/dev/null 2>"$work/err"; then
     fail "case '$1' was accepted"
+  fi
+  if [ -n "${3:-}" ] && ! grep -qF -- "$3" "$work/err"; then
+    cat "$work/err"
+    fail "case '$1' was rejected, but not for '$3'"
   fi
   echo "rejected, $1: $(head -n1 "$work/err")"
 }
@@ -27,5 +31,20 @@ Reject "a shell-form command" 's/^    command: \["fast-discovery-server".*/    c
 Reject "depends_on an unknown service" 's/^      service:$/      servce:/'
 Reject "a restart policy compose does not know" '0,/restart: unless-stopped/s//restart: sometimes/'
 Reject "a top-level name: key (Compose v1 refuses the file)" '0,/^# Shared pieces/s//name: imupos\n# Shared pieces/'
-Reject "a port published on every interface" 's/"127.0.0.1:11811:11811\/udp"/"11811:11811\/udp"/'
+# Network exposure: compose.yaml publishes nothing; each case adds what a careless edit would.
+Publish() {  # PORT_ENTRY: a ports: line for the discovery server
+  printf 's|^    profiles: \\[discovery\\]$|    profiles: [discovery]\\n    ports: ["%s"]|' "$1"
+}
+Reject "the discovery port published on every interface" "$(Publish 11811:11811/udp)" "publishes a DDS port"
+Reject "the discovery port published on 0.0.0.0" "$(Publish 0.0.0.0:11811:11811/udp)" "publishes a DDS port"
+Reject "the discovery port published on a LAN address" "$(Publish 192.168.1.20:11811:11811/udp)" "publishes a DDS port"
+Reject "an RTPS port published on every interface" "$(Publish 7410:7410/udp)" "publishes a DDS port"
+Reject "the RTPS port range of domain 0 published" "$(Publish 7400-7649:7400-7649/udp)" "publishes a range of ports"
+Reject "host networking for the service" 's|^    stop_grace_period: 10s$|    stop_grace_period: 10s\n    network_mode: host|' "network_mode: host puts"
+# What is allowed when asked for: the discovery port on the host's loopback only.
+sed "$(Publish 127.0.0.1:11811:11811/udp)" "$compose_file" >"$copy"
+grep -q '127.0.0.1:11811:11811/udp' "$copy" || fail "the loopback case changed nothing"
+"$IMUPOS_COMPOSE_CHECK" --compose "$copy" "${maps[@]}" >/dev/null 2>"$work/err" \
+  || { cat "$work/err"; fail "the discovery port published on the host's loopback is refused"; }
+echo "accepted: the discovery port published on 127.0.0.1 only"
 pass "the compose checker rejects every broken copy"

@@ -115,8 +115,17 @@ while IFS=$'\t' read -r -a f; do
       port="$(FreeUdpPort)"
       run=()
       prev=""
+      # The port replaced by a free one, and the server's compose name (resolved by the compose
+      # network's DNS) by localhost: the name must be the service's own.
       for a in "${args[@]}"; do
-        if [ "$prev" = -p ]; then run+=("$port"); else run+=("$a"); fi
+        if [ "$prev" = -p ]; then
+          run+=("$port")
+        elif [ "$prev" = -l ]; then
+          [ "$a" = "$service" ] || fail "$service listens on '$a', not on its own compose name"
+          run+=(localhost)
+        else
+          run+=("$a")
+        fi
         prev="$a"
       done
       Start "$service.log" "$program" "${run[@]}"

@@ -51,8 +51,17 @@ if [ "$mode" = discovery ]; then
   port="$(FreeUdpPort)"
   discovery_cmd=()
   prev=""
+  # -p: a free port of this host; -l: compose's "discovery" is the server's own name on the
+  # compose network (its DNS resolves it there), here localhost, which the clients use too.
   for a in "${cmd[@]}"; do
-    if [ "$prev" = -p ]; then discovery_cmd+=("$port"); else discovery_cmd+=("$a"); fi
+    if [ "$prev" = -p ]; then
+      discovery_cmd+=("$port")
+    elif [ "$prev" = -l ]; then
+      [ "$a" = discovery ] || fail "compose's discovery server listens on '$a', not on its compose name"
+      discovery_cmd+=(localhost)
+    else
+      discovery_cmd+=("$a")
+    fi
     prev="$a"
   done
   export ROS_DISCOVERY_SERVER="localhost:$port"
