@@ -111,4 +111,18 @@ foreach(name
                        RESOURCE_LOCK imupos_integration)
 endforeach()
 
+# What Fast DDS's access control enforces about partitions (docs/security.md): secured writers
+# made in this process against permissions scripts/security.sh made and signed at run time.
+add_executable(imupos_partition_permissions_tests partition_permissions_test.cpp)
+target_link_libraries(imupos_partition_permissions_tests PRIVATE imupos_itest_common
+                      GTest::gtest GTest::gtest_main imupos::build_flags)
+target_compile_definitions(imupos_partition_permissions_tests PRIVATE
+  IMUPOS_ITEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+  IMUPOS_SOURCE_DIR="${IMUPOS_SOURCE_DIR}")
+add_test(NAME integration.ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone
+         COMMAND imupos_partition_permissions_tests
+                 --gtest_filter=*.ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone)
+set_tests_properties(integration.ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone
+                     PROPERTIES LABELS integration TIMEOUT 120 RESOURCE_LOCK imupos_integration)
+
 imupos_guard_dds_tests()
