@@ -8,6 +8,7 @@
 //
 //   compose_check --compose FILE [--map CONTAINER=HOST]... [--path DIR]...
 //                 [--resolve SERVICE:CONTAINER_PATH]
+//   compose_check --exposure-only OVERLAY   only the ports and network_mode of an overlay file
 // --map   a path of the image (longest prefix wins; a service's bind mounts win over the image)
 // --path  the image's PATH, searched for a program named without a slash
 // --resolve  print the host path of one container path as SERVICE sees it, and exit
@@ -120,6 +121,43 @@ std::vector<std::string> StringList(const YAML::Node& n, const std::string& wher
     out.push_back(e.as<std::string>());
   }
   return out;
+}
+
+// What a service exposes on the host: its published ports (only on the host's loopback, one port
+// each) and host networking (refused). Also run alone on overlay files (--exposure-only).
+void CheckExposure(const YAML::Node& s, const std::string& where) {
+  if (s["ports"]) {
+    // HOST_ADDRESS:HOST_PORT:CONTAINER_PORT[/udp|/tcp], one port each. Without an address docker
+    // publishes on every interface of the host; a range publishes many ports at once.
+    static const std::regex port("^(([0-9.]+):)?([0-9]+):([0-9]+)(/(udp|tcp))?$");
+    static const std::regex range("^(.*:)?[0-9]+-[0-9]+:[0-9]+-[0-9]+(/(udp|tcp))?$");
+    const std::vector<std::string> command = s["command"] && s["command"].IsSequence()
+                                                 ? s["command"].as<std::vector<std::string>>()
+                                                 : std::vector<std::string>{};
+    for (const auto& p : StringList(s["ports"], where + ".ports")) {
+      std::smatch m;
+      if (std::regex_match(p, range)) {
+        Error(where + ".ports", "'" + p +
+                                    "' publishes a range of ports (DDS's RTPS range is "
+                                    "never to be opened on the host)");
+      } else if (!std::regex_match(p, m, port)) {
+        Error(where + ".ports", "'" + p + "' is not HOST_ADDRESS:HOST_PORT:CONTAINER_PORT[/udp]");
+      } else if (m[2].str().rfind("127.", 0) != 0) {
+        const std::string what = IsDdsPort(std::strtol(m[4].str().c_str(), nullptr, 10), command)
+                                     ? "a DDS port (RTPS, or the discovery server's -p)"
+                                     : "a port";
+        Error(where + ".ports", "'" + p + "' publishes " + what +
+                                    " beyond the host's loopback: only 127.x.x.x:PORT:PORT may "
+                                    "be published");
+      }
+    }
+  }
+  if (s["network_mode"] && s["network_mode"].as<std::string>("") == "host") {
+    Error(where + ".network_mode",
+          "host puts the container's DDS sockets on every interface of the host: the demo keeps "
+          "DDS on the compose network (docs/docker.md: host networking with "
+          "service.dds_interfaces)");
+  }
 }
 
 Service ReadService(const std::string& name, const YAML::Node& s, const fs::path& dir,
@@ -251,38 +289,7 @@ Service ReadService(const std::string& name, const YAML::Node& s, const fs::path
       joined += (joined.empty() ? "" : ",") + p;
     if (!joined.empty()) svc.profiles = joined;
   }
-  if (s["ports"]) {
-    // HOST_ADDRESS:HOST_PORT:CONTAINER_PORT[/udp|/tcp], one port each. Without an address docker
-    // publishes on every interface of the host; a range publishes many ports at once.
-    static const std::regex port("^(([0-9.]+):)?([0-9]+):([0-9]+)(/(udp|tcp))?$");
-    static const std::regex range("^(.*:)?[0-9]+-[0-9]+:[0-9]+-[0-9]+(/(udp|tcp))?$");
-    const std::vector<std::string> command = s["command"] && s["command"].IsSequence()
-                                                 ? s["command"].as<std::vector<std::string>>()
-                                                 : std::vector<std::string>{};
-    for (const auto& p : StringList(s["ports"], where + ".ports")) {
-      std::smatch m;
-      if (std::regex_match(p, range)) {
-        Error(where + ".ports", "'" + p +
-                                    "' publishes a range of ports (DDS's RTPS range is "
-                                    "never to be opened on the host)");
-      } else if (!std::regex_match(p, m, port)) {
-        Error(where + ".ports", "'" + p + "' is not HOST_ADDRESS:HOST_PORT:CONTAINER_PORT[/udp]");
-      } else if (m[2].str().rfind("127.", 0) != 0) {
-        const std::string what = IsDdsPort(std::strtol(m[4].str().c_str(), nullptr, 10), command)
-                                     ? "a DDS port (RTPS, or the discovery server's -p)"
-                                     : "a port";
-        Error(where + ".ports", "'" + p + "' publishes " + what +
-                                    " beyond the host's loopback: only 127.x.x.x:PORT:PORT may "
-                                    "be published");
-      }
-    }
-  }
-  if (s["network_mode"] && s["network_mode"].as<std::string>("") == "host") {
-    Error(where + ".network_mode",
-          "host puts the container's DDS sockets on every interface of the host: the demo keeps "
-          "DDS on the compose network (docs/docker.md: host networking with "
-          "service.dds_interfaces)");
-  }
+  CheckExposure(s, where);
   if (s["stop_grace_period"] && !IsDuration(s["stop_grace_period"].as<std::string>(""))) {
     Error(where + ".stop_grace_period", "must be a duration");
   }
@@ -344,6 +351,7 @@ int main(int argc, char** argv) {
   std::vector<Mapping> image;
   std::vector<std::string> path;
   std::string resolve;
+  std::string exposure_only;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (i + 1 >= argc) {
@@ -364,10 +372,30 @@ int main(int argc, char** argv) {
       path.push_back(Trimmed(v));
     } else if (k == "--resolve") {
       resolve = v;
+    } else if (k == "--exposure-only") {
+      exposure_only = v;
     } else {
       std::fprintf(stderr, "compose_check: unknown argument %s\n", k.c_str());
       return 2;
     }
+  }
+  if (!exposure_only.empty()) {
+    // An overlay (compose.secure.yaml) is not a whole file: only what it would expose is checked.
+    YAML::Node overlay;
+    try {
+      overlay = YAML::LoadFile(exposure_only);
+    } catch (const YAML::Exception& e) {
+      std::fprintf(stderr, "%s: not valid YAML: %s\n", exposure_only.c_str(), e.what());
+      return 1;
+    }
+    if (overlay["services"] && overlay["services"].IsMap()) {
+      for (const auto& kv : overlay["services"]) {
+        if (kv.second.IsMap()) CheckExposure(kv.second, "services." + kv.first.as<std::string>());
+      }
+    }
+    for (const auto& e : g_errors)
+      std::fprintf(stderr, "%s: %s\n", exposure_only.c_str(), e.c_str());
+    return g_errors.empty() ? 0 : 1;
   }
   if (compose.empty()) {
     std::fprintf(stderr, "compose_check: --compose FILE is required\n");

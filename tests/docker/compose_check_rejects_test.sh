@@ -47,4 +47,19 @@ grep -q '127.0.0.1:11811:11811/udp' "$copy" || fail "the loopback case changed n
 "$IMUPOS_COMPOSE_CHECK" --compose "$copy" "${maps[@]}" >/dev/null 2>"$work/err" \
   || { cat "$work/err"; fail "the discovery port published on the host's loopback is refused"; }
 echo "accepted: the discovery port published on 127.0.0.1 only"
+# The overlays (compose.secure.yaml, ...) are not whole files: what they would expose is checked.
+for overlay in "$docker_dir"/compose.*.yaml; do
+  "$IMUPOS_COMPOSE_CHECK" --exposure-only "$overlay" >/dev/null 2>"$work/err" \
+    || { cat "$work/err"; fail "$(basename "$overlay") exposes DDS on the host"; }
+  echo "accepted: $(basename "$overlay") publishes nothing beyond the host's loopback"
+done
+secure_copy="$docker_dir/.compose-secure-check-$$.yaml"
+sed 's|^  service:$|  service:\n    ports: ["7400:7400/udp"]|' "$docker_dir/compose.secure.yaml" >"$secure_copy"
+if "$IMUPOS_COMPOSE_CHECK" --exposure-only "$secure_copy" >/dev/null 2>"$work/err"; then
+  rm -f "$secure_copy"
+  fail "an overlay publishing an RTPS port on every interface was accepted"
+fi
+rm -f "$secure_copy"
+grep -qF "publishes a DDS port" "$work/err" || { cat "$work/err"; fail "the overlay was rejected, but not for its port"; }
+echo "rejected, an overlay publishing an RTPS port: $(head -n1 "$work/err")"
 pass "the compose checker rejects every broken copy"
