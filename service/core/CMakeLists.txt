@@ -7,6 +7,7 @@ add_library(imupos_core
   src/window_statistic_detector.cpp
   src/step_difference_detector.cpp
   src/force_gates.cpp
+  src/sorted_blocks.cpp
   src/rest_window.cpp
   src/attitude.cpp
   src/rest_estimates.cpp

@@ -21,6 +21,7 @@ add_executable(imupos_unit_tests
   core/sample_gate_test.cpp
   core/rest_detector_test.cpp
   core/force_gates_test.cpp
+  core/sorted_blocks_test.cpp
   core/rest_window_test.cpp
   core/attitude_test.cpp
   core/rest_estimates_test.cpp

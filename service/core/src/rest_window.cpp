@@ -6,73 +6,119 @@
 namespace imupos::core {
 
 RestWindow::RestWindow(std::size_t capacity)
-    : samples_(capacity), scratch_(samples_.capacity()), column_(samples_.capacity()) {}
+    : samples_(capacity), ordered_(kChannels, SortedBlocks(samples_.capacity())) {}
 
-double RestWindow::MedianOf(std::size_t n) noexcept {
-  const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(n / 2);
-  std::nth_element(scratch_.begin(), mid, scratch_.begin() + static_cast<std::ptrdiff_t>(n));
-  double m = *mid;
-  if (n % 2 == 0) {
-    m = 0.5 * (m + *std::max_element(scratch_.begin(), mid));
+void RestWindow::Push(const ImuSample& sample) noexcept {
+  if (samples_.full()) {
+    const ImuSample& oldest = samples_.front();
+    for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(oldest, c));
   }
-  return m;
+  samples_.PushBack(sample);
+  for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(sample, c));
 }
 
-RestWindow::Channel RestWindow::Describe(std::size_t n, double sum) noexcept {
-  Channel c;
-  c.mean = sum / static_cast<double>(n);
-  double ss = 0.0;
-  for (std::size_t i = 0; i < n; ++i) ss += (column_[i] - c.mean) * (column_[i] - c.mean);
-  c.sd = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
-  std::copy(column_.begin(), column_.begin() + static_cast<std::ptrdiff_t>(n), scratch_.begin());
-  c.median = MedianOf(n);
-  for (std::size_t i = 0; i < n; ++i) scratch_[i] = std::fabs(column_[i] - c.median);
-  c.spread = 1.4826 * MedianOf(n);
-  // A spread of 0 means more than half the samples share one quantisation step; the standard
-  // deviation then says how far the rest reach.
-  const double clip = kClipSpreads * (c.spread > 0.0 ? c.spread : c.sd);
-  double kept_sum = 0.0;
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::fabs(column_[i] - c.median) <= clip) {
-      kept_sum += column_[i];
-      ++kept;
-    }
-  }
-  c.clipped_mean = kept > 0 ? kept_sum / static_cast<double>(kept) : c.median;
-  return c;
+void RestWindow::Clear() noexcept {
+  samples_.Clear();
+  for (SortedBlocks& o : ordered_) o.Clear();
+}
+
+RestWindow::Order RestWindow::Describe(const SortedBlocks& values) noexcept {
+  Order o{};
+  const std::size_t n = values.size();
+  if (n == 0) return o;
+  // The median as nth_element gives it: the middle value, or for an even count the mean of the
+  // middle pair (the upper one first, as the sum was formed before).
+  const auto kth = [&values](std::size_t k) { return values.Kth(k); };
+  const double upper_middle = kth(n / 2);
+  o.median = n % 2 == 0 ? 0.5 * (upper_middle + kth(n / 2 - 1)) : upper_middle;
+  // |x - median| in order: the values from the median up (x - median, rounding is monotone)
+  // and those below it downward (median - x, which is -(x - median) exactly).
+  const std::size_t below = values.CountBelow(o.median);
+  const double median = o.median;
+  const auto up = [&values, below, median](std::size_t i) {
+    return values.Kth(below + i) - median;
+  };
+  const auto down = [&values, below, median](std::size_t j) {
+    return median - values.Kth(below - 1 - j);
+  };
+  const std::size_t n_up = n - below;
+  const double mad_upper = KthOfTwo(up, n_up, down, below, n / 2);
+  const double mad =
+      n % 2 == 0 ? 0.5 * (mad_upper + KthOfTwo(up, n_up, down, below, n / 2 - 1)) : mad_upper;
+  o.spread = 1.4826 * mad;
+  return o;
 }
 
 bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestStats* out) noexcept {
-  // Samples are in time order, so the qualifying ones are a prefix of the buffer.
-  std::size_t n = 0;
-  while (n < samples_.size() && samples_[n].t_ns <= cutoff_t_ns) ++n;
+  // Samples are in time order, so the qualifying ones are a prefix of the buffer: the others are
+  // the last few (a detector lag), found from the newest.
+  std::size_t n = samples_.size();
+  while (n > 0 && samples_[n - 1].t_ns > cutoff_t_ns) --n;
   if (n < std::max<std::size_t>(min_count, 1)) return false;
+
+  // The order statistics: the samples after the cut-off leave the ordered values, and come back.
+  for (std::size_t i = n; i < samples_.size(); ++i) {
+    for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(samples_[i], c));
+  }
+  Order order[kChannels];
+  for (int c = 0; c < kChannels; ++c) order[c] = Describe(ordered_[c]);
+  for (std::size_t i = n; i < samples_.size(); ++i) {
+    for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(samples_[i], c));
+  }
+
+  // The sums, in time order as they always were (the same bits): three passes over the samples,
+  // the six channels' sums side by side in each.
+  double sum[kChannels] = {}, mean[kChannels], ss[kChannels] = {};
+  for (std::size_t i = 0; i < n; ++i) {
+    const ImuSample& e = samples_[i];
+    for (int c = 0; c < kChannels; ++c) sum[c] += Value(e, c);
+  }
+  for (int c = 0; c < kChannels; ++c) mean[c] = sum[c] / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ImuSample& e = samples_[i];
+    for (int c = 0; c < kChannels; ++c) {
+      const double d = Value(e, c) - mean[c];
+      ss[c] += d * d;
+    }
+  }
+  double sd[kChannels], clip[kChannels], kept_sum[kChannels] = {};
+  std::size_t kept[kChannels] = {};
+  for (int c = 0; c < kChannels; ++c) {
+    sd[c] = n > 1 ? std::sqrt(ss[c] / static_cast<double>(n - 1)) : 0.0;
+    // A spread of 0 means more than half the samples share one quantisation step; the standard
+    // deviation then says how far the rest reach.
+    clip[c] = kClipSpreads * (order[c].spread > 0.0 ? order[c].spread : sd[c]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const ImuSample& e = samples_[i];
+    for (int c = 0; c < kChannels; ++c) {
+      const double x = Value(e, c);
+      const bool keep = std::fabs(x - order[c].median) <= clip[c];
+      // Adding +0.0 leaves a sum that began at +0.0 unchanged, bit for bit: no branch.
+      kept_sum[c] += keep ? x : 0.0;
+      kept[c] += keep ? 1 : 0;
+    }
+  }
 
   RestStats s;
   s.count = static_cast<std::uint32_t>(n);
   s.first_t_ns = samples_.front().t_ns;
   s.last_t_ns = samples_[n - 1].t_ns;
-  for (int channel = 0; channel < 6; ++channel) {
-    const int axis = channel % 3;
-    double sum = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const ImuSample& e = samples_[i];
-      column_[i] = channel < 3 ? e.accel_m_s2[axis] : e.gyro_rad_s[axis];
-      sum += column_[i];
-    }
-    const Channel c = Describe(n, sum);
-    if (channel < 3) {
-      s.accel_median[axis] = c.median;
-      s.accel_clipped_mean[axis] = c.clipped_mean;
-      s.accel_spread[axis] = c.spread;
-      s.accel_mean[axis] = c.mean;
-      s.accel_std[axis] = c.sd;
+  for (int c = 0; c < kChannels; ++c) {
+    const int axis = c % 3;
+    const double clipped_mean =
+        kept[c] > 0 ? kept_sum[c] / static_cast<double>(kept[c]) : order[c].median;
+    if (c < 3) {
+      s.accel_median[axis] = order[c].median;
+      s.accel_clipped_mean[axis] = clipped_mean;
+      s.accel_spread[axis] = order[c].spread;
+      s.accel_mean[axis] = mean[c];
+      s.accel_std[axis] = sd[c];
     } else {
-      s.gyro_median[axis] = c.median;
-      s.gyro_clipped_mean[axis] = c.clipped_mean;
-      s.gyro_spread[axis] = c.spread;
-      s.gyro_std[axis] = c.sd;
+      s.gyro_median[axis] = order[c].median;
+      s.gyro_clipped_mean[axis] = clipped_mean;
+      s.gyro_spread[axis] = order[c].spread;
+      s.gyro_std[axis] = sd[c];
     }
   }
   *out = s;

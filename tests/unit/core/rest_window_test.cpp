@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "imupos/core/rest_window.hpp"
 
@@ -14,6 +16,117 @@ ImuSample Sample(std::int64_t t, double ax, double gz) {
   s.accel_m_s2 = {ax, 0, 9.8};
   s.gyro_rad_s = {0, 0, gz};
   return s;
+}
+
+// The statistics as a pass over the whole window computes them (nth_element for the medians, sums
+// in time order): what RestWindow gave before its values were kept in order, and must still give
+// bit for bit.
+struct Reference {
+  double mean, sd, median, spread, clipped_mean;
+};
+
+double ReferenceMedian(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  double m = *mid;
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
+  return m;
+}
+
+Reference ReferenceChannel(const std::vector<double>& x) {
+  Reference r{};
+  const std::size_t n = x.size();
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  r.mean = sum / static_cast<double>(n);
+  double ss = 0.0;
+  for (double v : x) ss += (v - r.mean) * (v - r.mean);
+  r.sd = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
+  r.median = ReferenceMedian(x);
+  std::vector<double> dev(n);
+  for (std::size_t i = 0; i < n; ++i) dev[i] = std::fabs(x[i] - r.median);
+  r.spread = 1.4826 * ReferenceMedian(dev);
+  const double clip = kClipSpreads * (r.spread > 0.0 ? r.spread : r.sd);
+  double kept_sum = 0.0;
+  std::size_t kept = 0;
+  for (double v : x) {
+    if (std::fabs(v - r.median) <= clip) {
+      kept_sum += v;
+      ++kept;
+    }
+  }
+  r.clipped_mean = kept > 0 ? kept_sum / static_cast<double>(kept) : r.median;
+  return r;
+}
+
+void ExpectBitIdentical(const std::vector<ImuSample>& used, const RestStats& st) {
+  ASSERT_EQ(st.count, used.size());
+  EXPECT_EQ(st.first_t_ns, used.front().t_ns);
+  EXPECT_EQ(st.last_t_ns, used.back().t_ns);
+  for (int c = 0; c < 6; ++c) {
+    std::vector<double> x;
+    for (const ImuSample& s : used) x.push_back(c < 3 ? s.accel_m_s2[c] : s.gyro_rad_s[c - 3]);
+    const Reference r = ReferenceChannel(x);
+    const int a = c % 3;
+    if (c < 3) {
+      EXPECT_EQ(st.accel_median[a], r.median) << "channel " << c;
+      EXPECT_EQ(st.accel_spread[a], r.spread) << "channel " << c;
+      EXPECT_EQ(st.accel_clipped_mean[a], r.clipped_mean) << "channel " << c;
+      EXPECT_EQ(st.accel_mean[a], r.mean) << "channel " << c;
+      EXPECT_EQ(st.accel_std[a], r.sd) << "channel " << c;
+    } else {
+      EXPECT_EQ(st.gyro_median[a], r.median) << "channel " << c;
+      EXPECT_EQ(st.gyro_spread[a], r.spread) << "channel " << c;
+      EXPECT_EQ(st.gyro_clipped_mean[a], r.clipped_mean) << "channel " << c;
+      EXPECT_EQ(st.gyro_std[a], r.sd) << "channel " << c;
+    }
+  }
+}
+
+// Windows that slide, cut-offs a detector lag back and none, quantised values (many equal, odd and
+// even counts) and spikes: every statistic equals the whole-window pass's, bit for bit.
+TEST(RestWindow, StatisticsAreBitIdenticalToAPassOverTheWholeWindow) {
+  std::mt19937_64 rng(19);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const std::size_t capacity : {16u, 17u, 100u, 1000u}) {
+    RestWindow w(capacity);
+    std::vector<ImuSample> all;
+    for (int i = 0; i < 2500; ++i) {
+      ImuSample s;
+      s.t_ns = 1000 * static_cast<std::int64_t>(i);
+      const double step = i % 700 < 350 ? 0.0 : 1e-3;  // quantised half of the time
+      for (int a = 0; a < 3; ++a) {
+        double f = (a == 2 ? 9.8 : 0.1) + 0.01 * noise(rng);
+        double g = 0.002 + 0.001 * noise(rng);
+        if (step > 0.0) {
+          f = step * std::round(f / step);
+          g = step * std::round(g / step);
+        }
+        if (unit(rng) < 0.01) f += 5.0;  // a tap
+        s.accel_m_s2[a] = f;
+        s.gyro_rad_s[a] = g;
+      }
+      w.Push(s);
+      all.push_back(s);
+      if (i % 37 != 0) continue;
+      const std::size_t held = std::min(all.size(), capacity);
+      const std::vector<ImuSample> window(all.end() - static_cast<std::ptrdiff_t>(held), all.end());
+      for (const std::size_t lag : {0u, 1u, 5u, 40u}) {
+        if (lag >= held) continue;
+        const std::int64_t cutoff = window[held - 1 - lag].t_ns;
+        const std::vector<ImuSample> used(window.begin(),
+                                          window.end() - static_cast<std::ptrdiff_t>(lag));
+        RestStats st;
+        ASSERT_TRUE(w.Compute(cutoff, 1, &st));
+        ExpectBitIdentical(used, st);
+      }
+      // The samples taken out for a cut-off are back: the whole window again.
+      RestStats full;
+      ASSERT_TRUE(w.Compute(all.back().t_ns, 1, &full));
+      ExpectBitIdentical(window, full);
+    }
+  }
 }
 
 TEST(RestWindow, MedianIgnoresOutliersUnlikeTheMean) {

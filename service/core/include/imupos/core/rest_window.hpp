@@ -1,7 +1,12 @@
 // RestWindow: the samples of the current rest (the last N of them, bias.rest_window) and the
 // statistics the estimator takes from them: medians (the paper's zero bias), clipped means,
-// robust spreads, means and noise. Medians cost O(N) and are taken a few times per rest, never
-// per sample.
+// robust spreads, means and noise. Each channel's values are also kept in order (SortedBlocks),
+// so that the statistics of a window of N samples cost O(log^2 N) plus O(N / kBlock) for the
+// index, and the samples after a cut-off (a detector lag's worth) are taken out and put back:
+// no Step holds the worker for a pass over the window. The medians and spreads are the same
+// order statistics nth_element over the window gives, bit for bit; the means, the standard
+// deviations and the clipped means are the exact sums rounded once (double-double), where a
+// pass in time order rounded at every sample.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +15,7 @@
 #include <vector>
 
 #include "imupos/core/ring_buffer.hpp"
+#include "imupos/core/sorted_blocks.hpp"
 #include "imupos/core/types.hpp"
 
 namespace imupos::core {
@@ -40,17 +46,19 @@ struct RestStats {
 class RestWindow {
  public:
   explicit RestWindow(std::size_t capacity);
-  // The memory of a window of this capacity (its samples and one channel's scratch).
+  // The memory of a window of this capacity (its samples and each channel's ordered values).
   static std::size_t MemoryBytes(std::size_t capacity) {
-    return capacity * (sizeof(ImuSample) + 2 * sizeof(double));
+    return capacity * sizeof(ImuSample) + kChannels * SortedBlocks::MemoryBytes(capacity);
   }
 
-  void Push(const ImuSample& sample) noexcept { samples_.PushBack(sample); }
-  void Clear() noexcept { samples_.Clear(); }
+  // A sample of the rest (finite: the estimator's gate passed it); when full, the oldest leaves.
+  void Push(const ImuSample& sample) noexcept;
+  void Clear() noexcept;
   std::size_t size() const noexcept { return samples_.size(); }
 
   // Statistics over the buffered samples no later than cutoff_t_ns (later ones may belong to a
-  // motion the detector has not seen yet). False when fewer than min_count qualify.
+  // motion the detector has not seen yet). False when fewer than min_count qualify. Costs
+  // O(log^2 N + N / kBlock) per channel, and O(log N) per sample after the cut-off.
   bool Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestStats* out) noexcept;
 
   // Per-axis standard deviation of the gyro means over consecutive blocks of block_ns (pooled
@@ -59,15 +67,18 @@ class RestWindow {
   double GyroBlockMeanStd(std::int64_t block_ns) const noexcept;
 
  private:
-  // One channel's statistics over column_[0..n), whose sum is sum.
-  struct Channel {
-    double mean, sd, median, spread, clipped_mean;
+  static constexpr int kChannels = 6;  // accel x, y, z, gyro x, y, z
+  static double Value(const ImuSample& s, int channel) noexcept {
+    return channel < 3 ? s.accel_m_s2[channel] : s.gyro_rad_s[channel - 3];
+  }
+  // One channel's order statistics over the values now in order.
+  struct Order {
+    double median, spread;
   };
-  Channel Describe(std::size_t n, double sum) noexcept;
-  double MedianOf(std::size_t n) noexcept;  // of scratch_[0..n), reorders it
+  static Order Describe(const SortedBlocks& values) noexcept;
 
   RingBuffer<ImuSample> samples_;
-  std::vector<double> scratch_, column_;  // one channel's values, sized once
+  std::vector<SortedBlocks> ordered_;  // per channel, the values of samples_
 };
 
 }  // namespace imupos::core

@@ -1,0 +1,105 @@
+// SortedBlocks: a multiset of doubles kept in ascending order, for order statistics over a
+// sliding window without sorting it again: insertion and removal cost O(log N + kBlock) and the
+// k-th smallest O(log N) after an O(N / kBlock) index, where nth_element over the window costs
+// O(N) every time it is asked. The values live in blocks of at most kBlock sorted values, taken
+// from a pool sized once at construction: inserting, erasing and querying never allocate.
+//
+// NaN is never stored (Insert refuses it): it has no place in an order.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace imupos::core {
+
+class SortedBlocks {
+ public:
+  // Values per block: small enough that an insertion's move is a few cache lines, large enough
+  // that the block index stays short (N / 32 entries at most for N values).
+  static constexpr std::size_t kBlock = 64;
+
+  // Holds up to capacity values (at least 1).
+  explicit SortedBlocks(std::size_t capacity);
+  static std::size_t MemoryBytes(std::size_t capacity);
+
+  std::size_t capacity() const noexcept { return capacity_; }
+  std::size_t size() const noexcept { return size_; }
+  bool empty() const noexcept { return size_ == 0; }
+
+  // Adds v. False, and nothing stored, when v is NaN or the multiset is full.
+  bool Insert(double v) noexcept;
+  // Removes one value equal to v. False when none is stored.
+  bool Erase(double v) noexcept;
+  void Clear() noexcept;
+
+  // The k-th smallest value, k = 0 the smallest; k < size() is the caller's to check.
+  double Kth(std::size_t k) const noexcept;
+  // How many stored values are below v.
+  std::size_t CountBelow(double v) const noexcept;
+
+ private:
+  double* Data(std::uint32_t block) noexcept { return &values_[block * kBlock]; }
+  const double* Data(std::uint32_t block) const noexcept { return &values_[block * kBlock]; }
+  // The first block position whose largest value is >= v (blocks_ when none).
+  std::size_t FindBlock(double v) const noexcept;
+  void Split(std::size_t position) noexcept;
+  // Merges the blocks at position and position + 1 (their sizes fit one block).
+  void Merge(std::size_t position) noexcept;
+  void RemovePosition(std::size_t position) noexcept;
+  // Rebuilds prefix_ after a change (on the first query after it).
+  void Index() const noexcept;
+  // The block position and offset of rank k, after Index().
+  void Locate(std::size_t k, std::size_t* position, std::size_t* offset) const noexcept;
+
+  std::size_t capacity_;
+  std::size_t size_ = 0;
+  std::vector<double> values_;                 // pool: kBlock values per block
+  std::vector<std::uint32_t> count_;           // per pool block: values held
+  std::vector<std::uint32_t> free_;            // pool blocks not in use (a stack)
+  std::vector<std::uint32_t> order_;           // block positions in value order -> pool block
+  std::vector<double> max_;                    // per position: the block's largest value
+  std::size_t blocks_ = 0;                     // positions in use
+  mutable std::vector<std::uint32_t> prefix_;  // per position: values in positions [0, p]
+  mutable bool indexed_ = true;
+};
+
+// The k-th smallest (0-based) of the merge of two non-decreasing sequences a(0..na) and
+// b(0..nb), k < na + nb: O(log(na + nb)) calls of a and b.
+template <class A, class B>
+double KthOfTwo(const A& a, std::size_t na, const B& b, std::size_t nb, std::size_t k) noexcept {
+  // i values come from a and j = k + 1 - i from b among the k + 1 smallest.
+  std::size_t lo = k + 1 > nb ? k + 1 - nb : 0;
+  std::size_t hi = k + 1 < na ? k + 1 : na;
+  while (true) {
+    const std::size_t i = lo + (hi - lo) / 2;
+    const std::size_t j = k + 1 - i;
+    if (i < na && j > 0 && b(j - 1) > a(i)) {
+      lo = i + 1;  // a(i) is among the k + 1 smallest: take more of a
+    } else if (i > 0 && j < nb && a(i - 1) > b(j)) {
+      hi = i - 1;  // b(j) is: take fewer of a
+    } else {
+      if (i == 0) return b(j - 1);
+      if (j == 0) return a(i - 1);
+      const double x = a(i - 1), y = b(j - 1);
+      return x > y ? x : y;
+    }
+  }
+}
+
+// How many of a non-decreasing sequence f(0..n) are <= limit.
+template <class F>
+std::size_t CountAtMost(const F& f, std::size_t n, double limit) noexcept {
+  std::size_t lo = 0, hi = n;
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (f(mid) <= limit) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo;
+}
+
+}  // namespace imupos::core

@@ -1,0 +1,206 @@
+#include "imupos/core/sorted_blocks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace imupos::core {
+namespace {
+
+// The first index in [0, n) whose value is >= v (less(x) false), or n: a binary search whose
+// steps are conditional moves, not branches (random values would mispredict half of them).
+template <class Less>
+std::size_t FirstNotLess(const double* x, std::size_t n, const Less& less) noexcept {
+  if (n == 0) return 0;
+  const double* base = x;
+  std::size_t len = n;
+  while (len > 1) {
+    const std::size_t half = len / 2;
+    // A mask, not a ?: the compiler would branch on.
+    base += half & (std::size_t{0} - static_cast<std::size_t>(less(base[half - 1])));
+    len -= half;
+  }
+  return static_cast<std::size_t>(base - x) + (less(*base) ? 1 : 0);
+}
+
+std::size_t LowerBound(const double* x, std::size_t n, double v) noexcept {
+  return FirstNotLess(x, n, [v](double e) { return e < v; });
+}
+
+std::size_t UpperBound(const double* x, std::size_t n, double v) noexcept {
+  return FirstNotLess(x, n, [v](double e) { return e <= v; });
+}
+
+}  // namespace
+
+// A block never stays full (it is split in two halves). The pool holds 2 N / kBlock + 2 blocks:
+// when a split finds it empty, two neighbours fit one block and are merged first.
+SortedBlocks::SortedBlocks(std::size_t capacity)
+    : capacity_(std::max<std::size_t>(capacity, 1)),
+      values_((2 * capacity_ / kBlock + 2) * kBlock),
+      count_(2 * capacity_ / kBlock + 2, 0),
+      free_(),
+      order_(count_.size(), 0),
+      max_(count_.size(), 0.0),
+      prefix_(count_.size(), 0) {
+  free_.reserve(count_.size());
+  Clear();
+}
+
+std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
+  const std::size_t blocks = 2 * std::max<std::size_t>(capacity, 1) / kBlock + 2;
+  return blocks * (kBlock * sizeof(double) + 4 * sizeof(std::uint32_t) + sizeof(double));
+}
+
+void SortedBlocks::Clear() noexcept {
+  free_.clear();
+  for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
+  std::fill(count_.begin(), count_.end(), 0u);
+  blocks_ = 0;
+  size_ = 0;
+  indexed_ = false;
+}
+
+std::size_t SortedBlocks::FindBlock(double v) const noexcept {
+  return LowerBound(max_.data(), blocks_, v);
+}
+
+bool SortedBlocks::Insert(double v) noexcept {
+  if (std::isnan(v) || size_ >= capacity_) return false;
+  if (blocks_ == 0) {
+    const std::uint32_t b = free_.back();
+    free_.pop_back();
+    order_[0] = b;
+    count_[b] = 0;
+    blocks_ = 1;
+    max_[0] = v;
+  }
+  std::size_t position = FindBlock(v);
+  if (position == blocks_) position = blocks_ - 1;  // above every value: the last block
+  const std::uint32_t b = order_[position];
+  double* data = Data(b);
+  const std::uint32_t n = count_[b];
+  // After equal values (upper bound): the block's order is that of arrival among equals.
+  double* at = data + UpperBound(data, n, v);
+  std::memmove(at + 1, at, static_cast<std::size_t>(data + n - at) * sizeof(double));
+  *at = v;
+  count_[b] = n + 1;
+  max_[position] = data[n];
+  ++size_;
+  indexed_ = false;
+  if (count_[b] == kBlock) Split(position);
+  return true;
+}
+
+void SortedBlocks::Split(std::size_t position) noexcept {
+  if (free_.empty()) {
+    // Merges are lazy (Erase): with every pool block in use, more than 2 N / kBlock + 1 blocks
+    // hold N values, so two neighbours fit one block (else each pair would hold kBlock).
+    for (std::size_t p = 0; p + 1 < blocks_; ++p) {
+      if (count_[order_[p]] + count_[order_[p + 1]] < kBlock) {
+        Merge(p);
+        if (p < position) --position;
+        break;
+      }
+    }
+  }
+  // A full block gives its upper half to a new block after it.
+  const std::uint32_t b = order_[position];
+  const std::uint32_t nb = free_.back();
+  free_.pop_back();
+  const std::uint32_t keep = static_cast<std::uint32_t>(kBlock / 2);
+  const std::uint32_t move = count_[b] - keep;
+  std::memcpy(Data(nb), Data(b) + keep, move * sizeof(double));
+  count_[b] = keep;
+  count_[nb] = move;
+  std::memmove(&order_[position + 2], &order_[position + 1],
+               (blocks_ - position - 1) * sizeof(std::uint32_t));
+  std::memmove(&max_[position + 2], &max_[position + 1], (blocks_ - position - 1) * sizeof(double));
+  order_[position + 1] = nb;
+  max_[position + 1] = max_[position];
+  max_[position] = Data(b)[keep - 1];
+  ++blocks_;
+}
+
+void SortedBlocks::Merge(std::size_t position) noexcept {
+  const std::uint32_t a = order_[position], b = order_[position + 1];
+  std::memcpy(Data(a) + count_[a], Data(b), count_[b] * sizeof(double));
+  count_[a] += count_[b];
+  max_[position] = max_[position + 1];
+  count_[b] = 0;
+  RemovePosition(position + 1);
+}
+
+void SortedBlocks::RemovePosition(std::size_t position) noexcept {
+  free_.push_back(order_[position]);
+  std::memmove(&order_[position], &order_[position + 1],
+               (blocks_ - position - 1) * sizeof(std::uint32_t));
+  std::memmove(&max_[position], &max_[position + 1], (blocks_ - position - 1) * sizeof(double));
+  --blocks_;
+}
+
+bool SortedBlocks::Erase(double v) noexcept {
+  if (std::isnan(v)) return false;
+  std::size_t position = FindBlock(v);
+  if (position == blocks_) return false;
+  const std::uint32_t b = order_[position];
+  double* data = Data(b);
+  const std::uint32_t n = count_[b];
+  double* at = data + LowerBound(data, n, v);
+  if (at == data + n || *at != v) return false;
+  std::memmove(at, at + 1, static_cast<std::size_t>(data + n - at - 1) * sizeof(double));
+  count_[b] = n - 1;
+  --size_;
+  indexed_ = false;
+  if (count_[b] == 0) {
+    RemovePosition(position);
+    return true;
+  }
+  max_[position] = data[n - 2];
+  // A block and a neighbour that fit half a block are merged: merging as soon as they fit a
+  // whole one would split and merge again at every other change (halves of kBlock / 2).
+  if (position + 1 < blocks_ &&
+      count_[order_[position]] + count_[order_[position + 1]] <= kBlock / 2) {
+    Merge(position);
+  } else if (position > 0 &&
+             count_[order_[position - 1]] + count_[order_[position]] <= kBlock / 2) {
+    Merge(position - 1);
+  }
+  return true;
+}
+
+void SortedBlocks::Index() const noexcept {
+  std::uint32_t total = 0;
+  for (std::size_t p = 0; p < blocks_; ++p) {
+    total += count_[order_[p]];
+    prefix_[p] = total;
+  }
+  indexed_ = true;
+}
+
+void SortedBlocks::Locate(std::size_t k, std::size_t* position,
+                          std::size_t* offset) const noexcept {
+  if (!indexed_) Index();
+  const std::size_t p = static_cast<std::size_t>(
+      std::upper_bound(prefix_.begin(), prefix_.begin() + blocks_, static_cast<std::uint32_t>(k)) -
+      prefix_.begin());
+  *position = p;
+  *offset = k - (p > 0 ? prefix_[p - 1] : 0);
+}
+
+double SortedBlocks::Kth(std::size_t k) const noexcept {
+  std::size_t position, offset;
+  Locate(k, &position, &offset);
+  return Data(order_[position])[offset];
+}
+
+std::size_t SortedBlocks::CountBelow(double v) const noexcept {
+  if (!indexed_) Index();
+  const std::size_t position = FindBlock(v);
+  if (position == blocks_) return size_;
+  const double* data = Data(order_[position]);
+  const std::size_t within = LowerBound(data, count_[order_[position]], v);
+  return (position > 0 ? prefix_[position - 1] : 0) + within;
+}
+
+}  // namespace imupos::core

@@ -1,0 +1,185 @@
+#include "imupos/core/sorted_blocks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace imupos::core {
+namespace {
+
+// The brute force: the same values sorted.
+std::vector<double> Sorted(const std::deque<double>& values) {
+  std::vector<double> s(values.begin(), values.end());
+  std::sort(s.begin(), s.end());
+  return s;
+}
+
+// Every rank and a few counts of the structure against the sorted copy.
+void ExpectSameOrder(const SortedBlocks& b, const std::deque<double>& values,
+                     std::mt19937_64& rng) {
+  const std::vector<double> s = Sorted(values);
+  ASSERT_EQ(b.size(), s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) ASSERT_EQ(b.Kth(k), s[k]) << "rank " << k;
+  for (int i = 0; i < 8 && !s.empty(); ++i) {
+    const double v = s[rng() % s.size()] + (i % 2 == 0 ? 0.0 : 1e-9);
+    const auto below =
+        static_cast<std::size_t>(std::lower_bound(s.begin(), s.end(), v) - s.begin());
+    ASSERT_EQ(b.CountBelow(v), below) << v;
+  }
+}
+
+TEST(SortedBlocks, EmptyHoldsNothingAndErasesNothing) {
+  SortedBlocks b(16);
+  EXPECT_TRUE(b.empty());
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_FALSE(b.Erase(1.0));
+  EXPECT_EQ(b.CountBelow(1.0), 0u);
+}
+
+TEST(SortedBlocks, OneValueIsEveryRankAndLeavesWhenErased) {
+  SortedBlocks b(1);
+  ASSERT_TRUE(b.Insert(2.5));
+  EXPECT_EQ(b.Kth(0), 2.5);
+  EXPECT_EQ(b.CountBelow(2.5), 0u);
+  EXPECT_EQ(b.CountBelow(3.0), 1u);
+  EXPECT_FALSE(b.Insert(1.0));  // full
+  EXPECT_FALSE(b.Erase(1.0));   // not stored
+  EXPECT_TRUE(b.Erase(2.5));
+  EXPECT_TRUE(b.empty());
+}
+
+TEST(SortedBlocks, NaNIsNeverStored) {
+  SortedBlocks b(8);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(b.Insert(nan));
+  EXPECT_EQ(b.size(), 0u);
+  ASSERT_TRUE(b.Insert(1.0));
+  EXPECT_FALSE(b.Insert(nan));
+  EXPECT_FALSE(b.Erase(nan));
+  EXPECT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.Kth(0), 1.0);
+}
+
+TEST(SortedBlocks, EqualValuesAreKeptOncePerInsertion) {
+  SortedBlocks b(300);
+  for (int i = 0; i < 300; ++i) ASSERT_TRUE(b.Insert(i % 3 == 0 ? 1.0 : 2.0));
+  EXPECT_EQ(b.CountBelow(2.0), 100u);
+  EXPECT_EQ(b.Kth(99), 1.0);
+  EXPECT_EQ(b.Kth(100), 2.0);
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(b.Erase(1.0));
+  EXPECT_FALSE(b.Erase(1.0));
+  EXPECT_EQ(b.size(), 200u);
+  EXPECT_EQ(b.Kth(0), 2.0);
+}
+
+// A sliding window, as the rest window uses it: the oldest leaves, the newest enters.
+TEST(SortedBlocks, SlidingWindowMatchesASortedCopyAtEveryWindowSize) {
+  std::mt19937_64 rng(7);
+  for (const std::size_t capacity : {1u, 2u, 3u, 31u, 64u, 65u, 200u, 1000u}) {
+    SortedBlocks b(capacity);
+    std::deque<double> window;
+    std::normal_distribution<double> noise(9.8, 0.01);
+    for (int i = 0; i < 3000; ++i) {
+      if (window.size() == capacity) {
+        ASSERT_TRUE(b.Erase(window.front()));
+        window.pop_front();
+      }
+      const double v = noise(rng);
+      ASSERT_TRUE(b.Insert(v));
+      window.push_back(v);
+      if (i % 97 == 0 || i < 70) ExpectSameOrder(b, window, rng);
+    }
+    ExpectSameOrder(b, window, rng);
+  }
+}
+
+// Random insertions and removals, the size going up and down through the whole capacity, with
+// quantised values (many equal) and spikes: every split, merge and pool-exhaustion path.
+TEST(SortedBlocks, RandomInsertionsAndRemovalsMatchASortedCopy) {
+  std::mt19937_64 rng(11);
+  for (const std::size_t capacity : {64u, 129u, 512u, 4096u}) {
+    SortedBlocks b(capacity);
+    std::deque<double> values;
+    std::uniform_int_distribution<int> level(-40, 40);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    double fill_bias = 0.8;  // the share of insertions; flips to drain and refill
+    for (int i = 0; i < 40000; ++i) {
+      if (i % 5000 == 0) fill_bias = 1.0 - fill_bias;
+      const bool insert = values.empty() || (values.size() < capacity && unit(rng) < fill_bias);
+      if (insert) {
+        const double v = unit(rng) < 0.02 ? 1e3 * (unit(rng) - 0.5) : 0.25 * level(rng);
+        ASSERT_TRUE(b.Insert(v));
+        values.push_back(v);
+      } else {
+        const std::size_t at = rng() % values.size();
+        ASSERT_TRUE(b.Erase(values[at]));
+        values.erase(values.begin() + static_cast<std::ptrdiff_t>(at));
+      }
+      if (i % 1009 == 0) ExpectSameOrder(b, values, rng);
+    }
+    ExpectSameOrder(b, values, rng);
+    b.Clear();
+    EXPECT_TRUE(b.empty());
+    ASSERT_TRUE(b.Insert(3.0));
+    EXPECT_EQ(b.Kth(0), 3.0);
+  }
+}
+
+// Ascending and descending runs put every value into the first or the last block.
+TEST(SortedBlocks, SortedRunsFillAndDrainFromEitherEnd) {
+  std::mt19937_64 rng(3);
+  SortedBlocks b(1000);
+  std::deque<double> values;
+  for (int i = 0; i < 1000; ++i) {
+    ASSERT_TRUE(b.Insert(i));
+    values.push_back(i);
+  }
+  ExpectSameOrder(b, values, rng);
+  for (int i = 0; i < 1000; i += 2) ASSERT_TRUE(b.Erase(i));  // every other: blocks thin out
+  for (int i = 0; i < 1000; i += 2) {
+    values.erase(std::find(values.begin(), values.end(), static_cast<double>(i)));
+  }
+  ExpectSameOrder(b, values, rng);
+  for (int i = 0; i < 500; ++i) {
+    ASSERT_TRUE(b.Insert(-i));
+    values.push_back(-i);
+  }
+  ExpectSameOrder(b, values, rng);
+}
+
+TEST(KthOfTwo, IsTheKthOfTheMergedSequences) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> value(0, 20);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<double> a(rng() % 12), c(rng() % 12);
+    for (double& x : a) x = value(rng);
+    for (double& x : c) x = value(rng);
+    std::sort(a.begin(), a.end());
+    std::sort(c.begin(), c.end());
+    std::vector<double> merged(a);
+    merged.insert(merged.end(), c.begin(), c.end());
+    std::sort(merged.begin(), merged.end());
+    const auto fa = [&a](std::size_t i) { return a[i]; };
+    const auto fc = [&c](std::size_t i) { return c[i]; };
+    for (std::size_t k = 0; k < merged.size(); ++k) {
+      ASSERT_EQ(KthOfTwo(fa, a.size(), fc, c.size(), k), merged[k]) << trial << " " << k;
+    }
+  }
+}
+
+TEST(CountAtMost, CountsTheLeadingValuesNotAboveTheLimit) {
+  const std::vector<double> v{1.0, 2.0, 2.0, 3.0};
+  const auto f = [&v](std::size_t i) { return v[i]; };
+  EXPECT_EQ(CountAtMost(f, 0, 5.0), 0u);
+  EXPECT_EQ(CountAtMost(f, v.size(), 0.5), 0u);
+  EXPECT_EQ(CountAtMost(f, v.size(), 2.0), 3u);
+  EXPECT_EQ(CountAtMost(f, v.size(), 3.0), 4u);
+}
+
+}  // namespace
+}  // namespace imupos::core
