@@ -8,17 +8,29 @@ namespace imupos::core {
 RestWindow::RestWindow(std::size_t capacity)
     : samples_(capacity), ordered_(kChannels, SortedBlocks(samples_.capacity())) {}
 
+void RestWindow::HoldUpTo(std::size_t n) noexcept {
+  for (; held_ < n; ++held_) {
+    for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(samples_[held_], c));
+  }
+  while (held_ > n) {
+    --held_;
+    for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(samples_[held_], c));
+  }
+}
+
 void RestWindow::Push(const ImuSample& sample) noexcept {
-  if (samples_.full()) {
+  if (samples_.full() && held_ > 0) {
     const ImuSample& oldest = samples_.front();
     for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(oldest, c));
+    --held_;
   }
   samples_.PushBack(sample);
-  for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(sample, c));
+  HoldUpTo(samples_.size() > lag_samples_ ? samples_.size() - lag_samples_ : 0);
 }
 
 void RestWindow::Clear() noexcept {
   samples_.Clear();
+  held_ = 0;
   for (SortedBlocks& o : ordered_) o.Clear();
 }
 
@@ -56,15 +68,14 @@ bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
   while (n > 0 && samples_[n - 1].t_ns > cutoff_t_ns) --n;
   if (n < std::max<std::size_t>(min_count, 1)) return false;
 
-  // The order statistics: the samples after the cut-off leave the ordered values, and come back.
-  for (std::size_t i = n; i < samples_.size(); ++i) {
-    for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(samples_[i], c));
-  }
+  // The order statistics of the prefix. The ordered values stay as far behind the newest sample
+  // as the last cut-off did (a detector lag), so that the next cut-off finds them in place; a
+  // query of the whole window takes that tail in and out again.
+  if (n < samples_.size()) lag_samples_ = samples_.size() - n;
+  HoldUpTo(n);
   Order order[kChannels];
   for (int c = 0; c < kChannels; ++c) order[c] = Describe(ordered_[c]);
-  for (std::size_t i = n; i < samples_.size(); ++i) {
-    for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(samples_[i], c));
-  }
+  HoldUpTo(samples_.size() > lag_samples_ ? samples_.size() - lag_samples_ : 0);
 
   // The sums, in time order as they always were (the same bits): three passes over the samples,
   // the six channels' sums side by side in each.

@@ -1,12 +1,15 @@
 // RestWindow: the samples of the current rest (the last N of them, bias.rest_window) and the
 // statistics the estimator takes from them: medians (the paper's zero bias), clipped means,
-// robust spreads, means and noise. Each channel's values are also kept in order (SortedBlocks),
-// so that the statistics of a window of N samples cost O(log^2 N) plus O(N / kBlock) for the
-// index, and the samples after a cut-off (a detector lag's worth) are taken out and put back:
-// no Step holds the worker for a pass over the window. The medians and spreads are the same
-// order statistics nth_element over the window gives, bit for bit; the means, the standard
-// deviations and the clipped means are the exact sums rounded once (double-double), where a
-// pass in time order rounded at every sample.
+// robust spreads, means and noise.
+//
+// Each channel's values are also kept in order (SortedBlocks), so that the medians and robust
+// spreads of a window of N samples cost O(log^2 N) plus O(N / kBlock) for the index instead of
+// two nth_element passes per channel. The ordered values stay a detector lag behind the newest
+// sample (the cut-off a bias is taken at), so that a cut-off costs nothing and a whole-window
+// query takes that lag in and out again. They are the same order statistics nth_element gives,
+// bit for bit. The means, standard deviations and clipped means are still sums in time order,
+// passes over the window (cheap ones: no selection), because a sum kept any other way rounds
+// differently and the estimator carries that difference into every later pose.
 #pragma once
 
 #include <Eigen/Core>
@@ -57,8 +60,9 @@ class RestWindow {
   std::size_t size() const noexcept { return samples_.size(); }
 
   // Statistics over the buffered samples no later than cutoff_t_ns (later ones may belong to a
-  // motion the detector has not seen yet). False when fewer than min_count qualify. Costs
-  // O(log^2 N + N / kBlock) per channel, and O(log N) per sample after the cut-off.
+  // motion the detector has not seen yet). False when fewer than min_count qualify. Costs two
+  // or three summing passes over the window, O(log^2 N + N / kBlock) per channel for the order
+  // statistics, and O(log N) per sample between this cut-off and the last one.
   bool Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestStats* out) noexcept;
 
   // Per-axis standard deviation of the gyro means over consecutive blocks of block_ns (pooled
@@ -77,8 +81,14 @@ class RestWindow {
   };
   static Order Describe(const SortedBlocks& values) noexcept;
 
+  // The ordered values become those of samples_[0, n).
+  void HoldUpTo(std::size_t n) noexcept;
+
   RingBuffer<ImuSample> samples_;
-  std::vector<SortedBlocks> ordered_;  // per channel, the values of samples_
+  std::vector<SortedBlocks> ordered_;  // per channel, the values of samples_[0, held_)
+  std::size_t held_ = 0;
+  // How far the ordered values stay behind the newest sample: the last cut-off's samples.
+  std::size_t lag_samples_ = 0;
 };
 
 }  // namespace imupos::core
