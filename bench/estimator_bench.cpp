@@ -11,6 +11,11 @@
 //                          samples). Mean cost per sample must not grow with N; the Step that
 //                          takes a bias (bias_step_us, median of those Steps) does: it is the
 //                          O(N) medians, once every N samples.
+//   worst_step/N           the slowest single Step over a long rest-move-rest stream (a 30 s
+//                          rest, the realistic recording, a 30 s rest, the recording again) with
+//                          bias.rest_window = N: the bias Steps, the motion onsets (the onset
+//                          history integrated again) and the alignment, each timed on its own
+//                          (thread CPU time, the two clock reads included)
 //   devices/N              N estimators stepped interleaved (sample k of every device, then
 //                          k + 1), each at its own place in the recording: the cache cost of many
 //                          devices in one worker, and heap bytes per device (counted allocator)
@@ -218,6 +223,58 @@ void BM_RestWindow(benchmark::State& state) {
   state.counters["transitions"] = static_cast<double>(transitions);
 }
 
+// A long stream of rests and motions, built once per N-independent recording.
+const std::vector<core::ImuSample>& RestMoveRest() {
+  static const std::vector<core::ImuSample> samples = [] {
+    const std::vector<core::ImuSample> rest = ib::RestRecording(30.0, 1000.0);
+    const std::vector<core::ImuSample>& motion = Realistic();
+    std::vector<core::ImuSample> out;
+    std::int64_t offset_ns = 0;
+    for (int part = 0; part < 4; ++part) {
+      const std::vector<core::ImuSample>& piece = part % 2 == 0 ? rest : motion;
+      const std::int64_t start_ns = piece.front().t_ns;
+      const std::int64_t period_ns = piece[1].t_ns - piece[0].t_ns;
+      for (core::ImuSample s : piece) {
+        s.t_ns = s.t_ns - start_ns + offset_ns;
+        out.push_back(s);
+      }
+      offset_ns = out.back().t_ns + period_ns;
+    }
+    return out;
+  }();
+  return samples;
+}
+
+// Every Step of the stream timed on its own: the slowest, the 99.9th percentile and the mean of
+// the timed Steps (the last includes the clock reads, about a syscall each).
+void BM_WorstStep(benchmark::State& state) {
+  const auto& rec = RestMoveRest();
+  core::EstimatorConfig config;
+  config.bias.rest_window = static_cast<std::int32_t>(state.range(0));
+  std::vector<double> step_ns;
+  step_ns.reserve(rec.size());
+  std::int64_t max_step_ns = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto estimator = std::make_unique<core::DeviceEstimator>(config);
+    step_ns.clear();
+    state.ResumeTiming();
+    for (const auto& s : rec) {
+      const std::int64_t t0 = ThreadCpuNs();
+      estimator->Step(s);
+      const std::int64_t dt = ThreadCpuNs() - t0;
+      step_ns.push_back(static_cast<double>(dt));
+      max_step_ns = std::max(max_step_ns, dt);
+    }
+    benchmark::DoNotOptimize(estimator->pose().p_nav_m.data());
+  }
+  SetSampleCounters(state, rec.size());
+  std::sort(step_ns.begin(), step_ns.end());
+  state.counters["max_step_us"] = static_cast<double>(max_step_ns) * 1e-3;
+  state.counters["p999_step_us"] = ib::Quantile(step_ns, 0.999) * 1e-3;
+  state.counters["recording_s"] = ib::RecordingSeconds(rec);
+}
+
 // N devices in one thread, as the service's worker holds them.
 void BM_Devices(benchmark::State& state) {
   const auto& rec = Realistic();
@@ -339,6 +396,11 @@ int main(int argc, char** argv) {
   auto* mw = benchmark::RegisterBenchmark("rest_window", BM_RestWindow);
   for (auto w : windows) mw->Arg(w);
   mw->Unit(benchmark::kNanosecond);
+  const std::vector<std::int64_t> worst_windows =
+      smoke ? std::vector<std::int64_t>{4096} : std::vector<std::int64_t>{64, 4096, 65536};
+  auto* ws = benchmark::RegisterBenchmark("worst_step", BM_WorstStep);
+  for (auto w : worst_windows) ws->Arg(w);
+  ws->Unit(benchmark::kNanosecond)->Iterations(1);
   auto* dv = benchmark::RegisterBenchmark("devices", BM_Devices);
   for (auto n : device_counts) dv->Arg(n);
   dv->Unit(benchmark::kNanosecond);
@@ -371,11 +433,16 @@ int main(int argc, char** argv) {
     result.Add("baseline_ns_per_sample", base->second.cpu_ns_per_sample);
     result.Add("baseline_realtime_x", rec_s * 1e9 / (base->second.cpu_ns_per_sample * n));
   }
+  // The baseline's ns per sample: every Step figure below is also given in its units (x
+  // baseline), the only comparison a shared machine allows.
+  const double base_ns = base != f.end() ? base->second.cpu_ns_per_sample : 0.0;
   if (step != f.end() && base != f.end()) {
     result.Add("ratio_vs_baseline",
                step->second.cpu_ns_per_sample / base->second.cpu_ns_per_sample);
+    result.Add("mean_step_x_baseline", step->second.cpu_ns_per_sample / base_ns);
   }
   ib::Json window_ns, window_max_us, window_bias_us, window_updates, window_transitions;
+  ib::Json window_max_x, window_bias_x;
   double first_window_ns = 0.0, last_window_ns = 0.0;
   for (auto w : windows) {
     const auto it = f.find("rest_window/" + std::to_string(w));
@@ -385,6 +452,10 @@ int main(int argc, char** argv) {
     window_bias_us.Add(std::to_string(w), it->second.counters.at("bias_step_us"));
     window_updates.Add(std::to_string(w), it->second.counters.at("bias_updates"));
     window_transitions.Add(std::to_string(w), it->second.counters.at("transitions"));
+    if (base_ns > 0.0) {
+      window_max_x.Add(std::to_string(w), it->second.counters.at("max_step_us") * 1e3 / base_ns);
+      window_bias_x.Add(std::to_string(w), it->second.counters.at("bias_step_us") * 1e3 / base_ns);
+    }
     if (first_window_ns == 0.0) first_window_ns = it->second.cpu_ns_per_sample;
     last_window_ns = it->second.cpu_ns_per_sample;
   }
@@ -393,6 +464,21 @@ int main(int argc, char** argv) {
   result.Add("rest_window_bias_step_us", window_bias_us);
   result.Add("rest_window_bias_updates", window_updates);
   result.Add("rest_window_transitions", window_transitions);
+  result.Add("rest_window_max_step_x_baseline", window_max_x);
+  result.Add("rest_window_bias_step_x_baseline", window_bias_x);
+  ib::Json worst_us, worst_p999_us, worst_x;
+  for (auto w : worst_windows) {
+    const auto it = f.find("worst_step/" + std::to_string(w));
+    if (it == f.end()) continue;
+    worst_us.Add(std::to_string(w), it->second.counters.at("max_step_us"));
+    worst_p999_us.Add(std::to_string(w), it->second.counters.at("p999_step_us"));
+    if (base_ns > 0.0) {
+      worst_x.Add(std::to_string(w), it->second.counters.at("max_step_us") * 1e3 / base_ns);
+    }
+  }
+  result.Add("worst_step_us", worst_us);
+  result.Add("worst_step_p999_us", worst_p999_us);
+  result.Add("worst_step_x_baseline", worst_x);
   if (first_window_ns > 0.0) {
     result.Add("rest_window_growth", last_window_ns / first_window_ns);
   }
