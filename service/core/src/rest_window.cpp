@@ -77,12 +77,37 @@ bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
   for (int c = 0; c < kChannels; ++c) order[c] = Describe(ordered_[c]);
   HoldUpTo(samples_.size() > lag_samples_ ? samples_.size() - lag_samples_ : 0);
 
-  // The sums, in time order as they always were (the same bits): three passes over the samples,
-  // the six channels' sums side by side in each.
-  double sum[kChannels] = {}, mean[kChannels], ss[kChannels] = {};
-  for (std::size_t i = 0; i < n; ++i) {
-    const ImuSample& e = samples_[i];
-    for (int c = 0; c < kChannels; ++c) sum[c] += Value(e, c);
+  // The sums, in time order as they always were (the same bits), the six channels side by side.
+  // With every robust spread above 0 the clip is known already and the kept sums ride along
+  // with the sums; a spread of 0 clips by the standard deviation, which needs a third pass.
+  bool clip_known = true;
+  double clip[kChannels];
+  for (int c = 0; c < kChannels; ++c) {
+    clip_known = clip_known && order[c].spread > 0.0;
+    clip[c] = kClipSpreads * order[c].spread;
+  }
+  double sum[kChannels] = {}, mean[kChannels], ss[kChannels] = {}, kept_sum[kChannels] = {};
+  std::size_t kept[kChannels] = {};
+  // Adding +0.0 leaves a sum that began at +0.0 unchanged, bit for bit: no branch.
+  const auto keep = [&](int c, double x) {
+    const bool k = std::fabs(x - order[c].median) <= clip[c];
+    kept_sum[c] += k ? x : 0.0;
+    kept[c] += k ? 1 : 0;
+  };
+  if (clip_known) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const ImuSample& e = samples_[i];
+      for (int c = 0; c < kChannels; ++c) {
+        const double x = Value(e, c);
+        sum[c] += x;
+        keep(c, x);
+      }
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const ImuSample& e = samples_[i];
+      for (int c = 0; c < kChannels; ++c) sum[c] += Value(e, c);
+    }
   }
   for (int c = 0; c < kChannels; ++c) mean[c] = sum[c] / static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -92,22 +117,17 @@ bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
       ss[c] += d * d;
     }
   }
-  double sd[kChannels], clip[kChannels], kept_sum[kChannels] = {};
-  std::size_t kept[kChannels] = {};
+  double sd[kChannels];
   for (int c = 0; c < kChannels; ++c) {
     sd[c] = n > 1 ? std::sqrt(ss[c] / static_cast<double>(n - 1)) : 0.0;
     // A spread of 0 means more than half the samples share one quantisation step; the standard
     // deviation then says how far the rest reach.
-    clip[c] = kClipSpreads * (order[c].spread > 0.0 ? order[c].spread : sd[c]);
+    if (!(order[c].spread > 0.0)) clip[c] = kClipSpreads * sd[c];
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    const ImuSample& e = samples_[i];
-    for (int c = 0; c < kChannels; ++c) {
-      const double x = Value(e, c);
-      const bool keep = std::fabs(x - order[c].median) <= clip[c];
-      // Adding +0.0 leaves a sum that began at +0.0 unchanged, bit for bit: no branch.
-      kept_sum[c] += keep ? x : 0.0;
-      kept[c] += keep ? 1 : 0;
+  if (!clip_known) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const ImuSample& e = samples_[i];
+      for (int c = 0; c < kChannels; ++c) keep(c, Value(e, c));
     }
   }
 
