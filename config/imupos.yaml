@@ -658,3 +658,39 @@ metrics:
   # (logged).
   # Range: address:port.
   listen: "127.0.0.1:9464"
+
+# -------------------------------------------------------------------------------------------------
+# Fleet: many services on one DDS domain sharing the devices, each device served by exactly one
+# (docs/scaling.md). Off by default: a service serves every device it hears. Each member's
+# service id (imupos-service --service-id) must be unique in the fleet.
+fleet:
+  # Whether this service shares the devices with the other members of its fleet: each reads only
+  # the readings of the device-id buckets it owns (a content-filtered topic), the owners chosen by
+  # rendezvous hashing over the live members' service ids; off: it serves every device.
+  # Range: true | false.
+  enabled: false
+
+  # The fleet this service is a member of: heartbeats of another fleet's members on the same
+  # domain are ignored.
+  # Range: 1 to 31 characters.
+  name: "imupos"
+
+  # Buckets the device ids are hashed into, the unit of ownership: every member must use the same
+  # number (a member announcing another is logged and left out); a few times the most members
+  # expected keeps the shares even.
+  # Unit: buckets. Range: [1, 256].
+  buckets: 64
+
+  # How often the service announces itself on imupos/fleet.
+  # Unit: s. Range: [0.02, 10].
+  heartbeat_period_s: 0.2
+
+  # A member with no heartbeat for this long is gone and its buckets go to the others: the longest
+  # a killed member's devices go unserved, besides the takeover itself.
+  # Unit: s. Range: [0.05, 60], >= 2 x fleet.heartbeat_period_s.
+  lease_s: 1.0
+
+  # How long a member keeps serving a bucket it lost to a new member, so that the new owner reads
+  # before the old one stops: a brief overlap rather than a hole.
+  # Unit: s. Range: [0, 10].
+  handoff_s: 0.5

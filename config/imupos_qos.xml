@@ -453,6 +453,43 @@
     </data_reader>
 
     <!--
+      imupos/fleet (fleet.enabled, docs/scaling.md: each member's heartbeat, keyed by service_id,
+      every fleet.heartbeat_period_s). RELIABLE + VOLATILE + KEEP_LAST 1: only the latest
+      heartbeat of a member matters, and the lease is kept by the service itself (a member whose
+      heartbeat is older than fleet.lease_s is gone), not by DDS liveliness. Up to 64 members.
+    -->
+    <data_writer profile_name="imupos_fleet_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="imupos_fleet_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!--
       imupos/status (one message per service every service.status_period_s, keyed by service_id,
       carrying every device). RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1: a late joiner gets the
       latest status at once. DYNAMIC_REUSABLE: the message grows with the device count (up to

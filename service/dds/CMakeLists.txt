@@ -86,7 +86,8 @@ add_library(imupos_dds
   src/participant.cpp
   src/shm_clean.cpp
   src/guarded_type.cpp
-  src/security.cpp)
+  src/security.cpp
+  src/fleet.cpp)
 add_library(imupos::dds ALIAS imupos_dds)
 target_include_directories(imupos_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_dds

@@ -9,6 +9,8 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 add_library(imupos_runtime
   src/device_registry.cpp
   src/device_tracker.cpp
+  src/fleet.cpp
+  src/fleet_membership.cpp
   src/health.cpp
   src/listeners.cpp
   src/log.cpp

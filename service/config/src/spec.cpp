@@ -239,6 +239,7 @@ constexpr auto kRos2 = [](auto& config) -> auto& { return config.ros2; };
 constexpr auto kSecurity = [](auto& config) -> auto& { return config.security; };
 constexpr auto kHealth = [](auto& config) -> auto& { return config.health; };
 constexpr auto kMetrics = [](auto& config) -> auto& { return config.metrics; };
+constexpr auto kFleet = [](auto& config) -> auto& { return config.fleet; };
 
 using core::AlignmentConfig;
 using core::AttitudeConfig;
@@ -642,6 +643,33 @@ std::vector<Entry> MakeEntries() {
           "the default) keeps it on this host; 0.0.0.0:9464 serves every interface; port 0: one "
           "the "
           "system picks (logged)."),
+
+      // --- fleet: many services sharing the devices (docs/scaling.md) ---
+      Bool("fleet.enabled", kFleet, &FleetConfig::enabled,
+           "Whether this service shares the devices with the other members of its fleet: each "
+           "reads only the readings of the device-id buckets it owns (a content-filtered topic), "
+           "the owners chosen by rendezvous hashing over the live members' service ids; off: it "
+           "serves every device."),
+      CheckedText(
+          "fleet.name", kFleet, &FleetConfig::name, "1 to 31 characters",
+          [](const std::string& value) -> std::optional<std::string> {
+            if (value.empty() || value.size() > 31) return "must be 1 to 31 characters";
+            return std::nullopt;
+          },
+          "The fleet this service is a member of: heartbeats of another fleet's members on the "
+          "same domain are ignored."),
+      Integer("fleet.buckets", kFleet, &FleetConfig::buckets, Between(1, 256), "buckets",
+              "Buckets the device ids are hashed into, the unit of ownership: every member must "
+              "use the same number (a member announcing another is logged and left out); a few "
+              "times the most members expected keeps the shares even."),
+      Real("fleet.heartbeat_period_s", kFleet, &FleetConfig::heartbeat_period_s,
+           Between(0.02, 10.0), "s", "How often the service announces itself on imupos/fleet."),
+      Real("fleet.lease_s", kFleet, &FleetConfig::lease_s, Between(0.05, 60.0), "s",
+           "A member with no heartbeat for this long is gone and its buckets go to the others: "
+           "the longest a killed member's devices go unserved, besides the takeover itself."),
+      Real("fleet.handoff_s", kFleet, &FleetConfig::handoff_s, Between(0.0, 10.0), "s",
+           "How long a member keeps serving a bucket it lost to a new member, so that the new "
+           "owner reads before the old one stops: a brief overlap rather than a hole."),
   };
   const Config defaults{};
   for (Entry& entry : entries) entry.spec.default_value = entry.format(defaults);
@@ -653,6 +681,11 @@ std::vector<CrossRule> MakeCrossRules() {
       {"service.release_after_s", ">=", "service.stale_after_s",
        [](const Config& config) {
          return config.service.release_after_s >= config.service.stale_after_s;
+       }},
+      // Two heartbeats per lease: one lost heartbeat does not end a membership.
+      {"fleet.lease_s", ">= 2 x", "fleet.heartbeat_period_s",
+       [](const Config& config) {
+         return config.fleet.lease_s >= 2.0 * config.fleet.heartbeat_period_s;
        }},
   };
 }

@@ -305,6 +305,11 @@ void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->ros2_rejected_bad_stamp(status.ros2_rejected_bad_stamp);
   out->ros2_rejected_no_gyro(status.ros2_rejected_no_gyro);
   out->ros2_rejected_no_accel(status.ros2_rejected_no_accel);
+  out->fleet_members(status.fleet_members);
+  out->fleet_buckets_owned(status.fleet_buckets_owned);
+  out->fleet_membership_changes(status.fleet_membership_changes);
+  out->fleet_devices_adopted(status.fleet_devices_adopted);
+  out->fleet_devices_handed_off(status.fleet_devices_handed_off);
   const std::size_t n = std::min(status.devices.size(), kMaxStatusDevices);
   out->devices().resize(n);
   for (std::size_t i = 0; i < n; ++i) ToMsg(status.devices[i], &out->devices()[i]);
@@ -344,6 +349,11 @@ ServiceStatus FromMsg(const msg::ServiceStatus& status) {
   out.ros2_rejected_bad_stamp = status.ros2_rejected_bad_stamp();
   out.ros2_rejected_no_gyro = status.ros2_rejected_no_gyro();
   out.ros2_rejected_no_accel = status.ros2_rejected_no_accel();
+  out.fleet_members = status.fleet_members();
+  out.fleet_buckets_owned = status.fleet_buckets_owned();
+  out.fleet_membership_changes = status.fleet_membership_changes();
+  out.fleet_devices_adopted = status.fleet_devices_adopted();
+  out.fleet_devices_handed_off = status.fleet_devices_handed_off();
   out.devices.reserve(status.devices().size());
   for (const msg::DeviceStatus& d : status.devices()) out.devices.push_back(FromMsg(d));
   return out;

@@ -137,7 +137,7 @@ fdds::DataWriter* Participant::MakeWriterWithQos(fdds::Topic* topic, const fdds:
   return writer;
 }
 
-fdds::DataReader* Participant::MakeReader(fdds::Topic* topic, const std::string& profile,
+fdds::DataReader* Participant::MakeReader(fdds::TopicDescription* topic, const std::string& profile,
                                           fdds::DataReaderListener* listener,
                                           const fdds::StatusMask& mask) {
   fdds::DataReader* reader =

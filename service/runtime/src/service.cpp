@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fleet.hpp"
 #include "imupos/dds/guarded_type.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/dds/ros2_convert.hpp"
@@ -45,6 +46,7 @@ class Service::Impl {
  public:
   Impl(const config::Config& config, const ServiceOptions& options)
       : config_(config),
+        service_id_(options.service_id),
         queue_(static_cast<std::size_t>(config.service.queue_capacity),
                static_cast<std::size_t>(config.service.max_devices)),
         imu_listener_(&queue_),
@@ -80,8 +82,9 @@ class Service::Impl {
       Log(LogLevel::kInfo, "metrics: Prometheus endpoint on http://%s:%d/metrics",
           listen.substr(0, listen.rfind(':')).c_str(), metrics_->port());
     }
-    worker_ = std::make_unique<Worker>(config_, options, &queue_, entities, saver_.get(),
-                                       &commands_, metrics_.get());
+    worker_ =
+        std::make_unique<Worker>(config_, options, &queue_, entities, saver_.get(), &commands_,
+                                 metrics_.get(), fleet_ ? &fleet_->share() : nullptr);
   }
 
   ~Impl() {
@@ -96,15 +99,19 @@ class Service::Impl {
     if (saver_) saver_->Start();
     stop_.store(false);
     thread_ = std::thread([this] { worker_->Run(stop_); });
+    if (fleet_) fleet_->Start();
     Log(LogLevel::kInfo, "running on domain %d: max %d devices, queue of %zu samples",
         config_.service.domain_id, config_.service.max_devices, queue_.capacity());
   }
 
   void Stop() {
     if (!thread_.joinable()) return;
+    // A member of a fleet hands its devices over while it still serves them.
+    if (fleet_) fleet_->Leave();
     stop_.store(true);
     queue_.Wake();
     thread_.join();
+    if (fleet_) fleet_->Stop();
     if (saver_) saver_->Stop();  // after the worker's last offers
   }
 
@@ -157,9 +164,17 @@ class Service::Impl {
     // Data, and writers leaving (a device's owner gone: another writer may take it over).
     const fdds::StatusMask input_mask = fdds::StatusMask::data_available()
                                         << fdds::StatusMask::subscription_matched();
-    e.imu = p.MakeReader(imu, dds::kProfileImuReader, &imu_listener_, input_mask);
+    // fleet.enabled: through the filters of the buckets this member serves (docs/scaling.md).
+    fdds::TopicDescription* imu_in = imu;
+    fdds::TopicDescription* batch_in = batch;
+    if (config_.fleet.enabled) {
+      fleet_ = std::make_unique<Fleet>(config_.fleet, service_id_, &p, imu, batch);
+      imu_in = fleet_->imu_topic();
+      batch_in = fleet_->batch_topic();
+    }
+    e.imu = p.MakeReader(imu_in, dds::kProfileImuReader, &imu_listener_, input_mask);
     CheckInstanceLimit(e.imu->get_qos().resource_limits().max_instances, dds::kProfileImuReader);
-    e.batch = p.MakeReader(batch, dds::kProfileImuBatchReader, &batch_listener_, input_mask);
+    e.batch = p.MakeReader(batch_in, dds::kProfileImuBatchReader, &batch_listener_, input_mask);
     CheckInstanceLimit(e.batch->get_qos().resource_limits().max_instances,
                        dds::kProfileImuBatchReader);
     p.MakeReader(command, dds::kProfileCommandReader, &command_listener_,
@@ -274,6 +289,7 @@ class Service::Impl {
   }
 
   const config::Config config_;
+  const std::string service_id_;
   SampleQueue queue_;
   ImuListener imu_listener_;
   ImuBatchListener batch_listener_;
@@ -284,6 +300,9 @@ class Service::Impl {
   MatchLogger pose_matches_{dds::kPoseTopic};
   Ros2InputCounts ros2_counts_;
   std::unique_ptr<Ros2ImuListener> ros2_listener_;  // ros2.enabled
+  // fleet.enabled. Declared before the participant: its filter factory outlives the filtered
+  // topics (the participant, and with it every topic, goes first).
+  std::unique_ptr<Fleet> fleet_;
   // After the listeners: destroyed (with every reader) before them.
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<StateSaver> saver_;         // service.state_dir set

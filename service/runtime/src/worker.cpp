@@ -97,7 +97,7 @@ struct Worker::Slot {
 
 Worker::Worker(const config::Config& config, const ServiceOptions& options, SampleQueue* queue,
                const WorkerEntities& entities, StateSaver* saver, CommandQueue* commands,
-               MetricsExporter* metrics)
+               MetricsExporter* metrics, const FleetShare* fleet)
     : config_(config),
       policy_config_(
           MakeOutputPolicyConfig(config.service.pose_rate_hz, config.service.status_period_s)),
@@ -117,7 +117,8 @@ Worker::Worker(const config::Config& config, const ServiceOptions& options, Samp
       state_period_ns_(core::SToNs(config.service.state_save_period_s)),
       config_fingerprint_(EstimatorFingerprint(config::ToYaml(EstimatorOnly(config.estimator)))),
       health_(config.health),
-      metrics_(metrics) {
+      metrics_(metrics),
+      fleet_(fleet) {
   status_.service_id = options.service_id;
   reply_msg_.service_id(options.service_id.substr(0, 31));
   status_.devices.reserve(std::min(registry_.max_devices(), dds::kMaxStatusDevices));
@@ -191,6 +192,8 @@ void Worker::Process(const QueuedSample& entry) {
     }
     return;
   }
+  // A reading queued before its bucket went to another member of the fleet: not served here.
+  if (fleet_ != nullptr && !fleet_->Serves(entry.device)) return;
   const Admitted admitted = Admit(entry.device, entry.received_ns);
   if (admitted.tracker == nullptr) return;
   Slot& slot = *slots_[admitted.slot];
@@ -241,8 +244,10 @@ Admitted Worker::Admit(const DeviceKey& key, std::int64_t now_ns) {
       ros2->pose_msg.header().frame_id(output.frame_id);
       slots_[admitted.slot]->ros2 = std::move(ros2);
     }
-    Log(LogLevel::kInfo, "device %s: first sample, estimator created (%zu devices)", key.c_str(),
-        registry_.size());
+    const bool adopted = fleet_ != nullptr && fleet_->Adopted(key);
+    if (adopted) ++fleet_devices_adopted_;
+    Log(LogLevel::kInfo, "device %s: first sample, estimator created (%zu devices)%s", key.c_str(),
+        registry_.size(), adopted ? ", taken over from a fleet member" : "");
     if (saver_ != nullptr) Restore(key, *slots_[admitted.slot]);
   } else if (admitted.admission == Admission::kRefusedFirst) {
     Log(LogLevel::kWarn, "device %s refused: %d devices already held (service.max_devices)",
@@ -491,6 +496,13 @@ void Worker::AssertLiveliness() {
 }
 
 void Worker::Housekeeping(std::int64_t now_ns) {
+  if (fleet_ != nullptr && fleet_->version() != fleet_version_) {
+    fleet_version_ = fleet_->version();
+    for (const SilenceEvent& event :
+         registry_.HandOff([this](const DeviceKey& key) { return fleet_->Serves(key); })) {
+      Release(event);
+    }
+  }
   if (saver_ != nullptr) {  // a device that went quiet: its last readings' state
     registry_.ForEach([&](const DeviceKey& key, std::size_t slot, const DeviceTracker&) {
       Slot& s = *slots_[slot];
@@ -521,6 +533,19 @@ void Worker::Release(const SilenceEvent& event) {
   released_.rejected += counters.rejected_total();
   released_.seq_missing += event.counters.seq_missing;
   released_.poses_published += slot->poses_published;
+  if (event.kind == SilenceEvent::Kind::kHandedOff) {
+    // Unregistered: an EXCLUSIVE subscriber takes the device's outputs from its new server at
+    // once (a writer that only disposed would keep owning them while alive).
+    entities_.pose->unregister_instance(&slot->pose_msg, fdds::HANDLE_NIL);
+    if (entities_.pose_batch != nullptr) {
+      entities_.pose_batch->unregister_instance(&slot->pose_batch_msg, fdds::HANDLE_NIL);
+    }
+    entities_.bias->unregister_instance(&slot->bias_msg, fdds::HANDLE_NIL);
+    entities_.stillness->unregister_instance(&slot->stillness_msg, fdds::HANDLE_NIL);
+    Log(LogLevel::kInfo, "device %s: handed off to another fleet member (estimator freed)",
+        event.key.c_str());
+    return;
+  }
   entities_.pose->dispose(&slot->pose_msg, fdds::HANDLE_NIL);
   if (entities_.pose_batch != nullptr) {
     entities_.pose_batch->dispose(&slot->pose_batch_msg, fdds::HANDLE_NIL);
@@ -571,6 +596,13 @@ void Worker::FillServiceCounts(std::int64_t now_ns) {
   s.messages_malformed = dds::MalformedMessages().load(std::memory_order_relaxed);
   s.queue_capacity = static_cast<std::uint32_t>(queue_->capacity());
   s.queue_high_water = static_cast<std::uint32_t>(queue_->high_water());
+  if (fleet_ != nullptr) {
+    s.fleet_members = fleet_->members();
+    s.fleet_buckets_owned = fleet_->owned();
+    s.fleet_membership_changes = fleet_->changes();
+    s.fleet_devices_adopted = fleet_devices_adopted_;
+    s.fleet_devices_handed_off = registry_.devices_handed_off();
+  }
 }
 
 // Fast DDS's own losses and rejections on the way in (SampleLost, SampleRejected).

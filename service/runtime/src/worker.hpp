@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command_queue.hpp"
+#include "fleet.hpp"
 #include "health.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/dds/status.hpp"
@@ -63,9 +64,11 @@ class Worker {
   // nothing is kept.
   // commands: a client's commands to the devices (imupos/command); nullptr: none.
   // metrics: where each status and the latency counts go (metrics.enabled); nullptr: none.
+  // fleet: the device buckets this member serves (fleet.enabled); nullptr: every device.
   Worker(const config::Config& config, const ServiceOptions& options, SampleQueue* queue,
          const WorkerEntities& entities, StateSaver* saver = nullptr,
-         CommandQueue* commands = nullptr, MetricsExporter* metrics = nullptr);
+         CommandQueue* commands = nullptr, MetricsExporter* metrics = nullptr,
+         const FleetShare* fleet = nullptr);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -161,6 +164,9 @@ class Worker {
   HealthFiles health_;  // health.heartbeat_file, health.ready_file
   MetricsExporter* const metrics_;
   WorkerLatency latency_;  // worker only; copied to metrics_ with each status
+  const FleetShare* const fleet_;
+  std::uint64_t fleet_version_ = 0;          // of the share last handed off by
+  std::uint64_t fleet_devices_adopted_ = 0;  // created in a bucket a change gave this member
 };
 
 }  // namespace imupos::runtime

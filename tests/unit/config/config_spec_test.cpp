@@ -25,8 +25,8 @@ std::map<std::string, std::size_t> KeysPerSection() {
 
 TEST(ConfigSpec, HasOneKeyPerStructMember) {
   // A member added to a settings struct without a key fails here.
-  static_assert(MemberCount<Config>() == 6,
-                "Config holds estimator, service, ros2, security, health and metrics");
+  static_assert(MemberCount<Config>() == 7,
+                "Config holds estimator, service, ros2, security, health, metrics and fleet");
   static_assert(MemberCount<core::EstimatorConfig>() == 8, "a new estimator section needs keys");
   const std::map<std::string, std::size_t> expected = {
       {"gate", MemberCount<core::GateConfig>()},
@@ -42,6 +42,7 @@ TEST(ConfigSpec, HasOneKeyPerStructMember) {
       {"security", MemberCount<SecurityConfig>()},
       {"health", MemberCount<HealthConfig>()},
       {"metrics", MemberCount<MetricsConfig>()},
+      {"fleet", MemberCount<FleetConfig>()},
   };
   EXPECT_EQ(KeysPerSection(), expected);
 }

@@ -261,6 +261,11 @@ ServiceStatus MakeServiceStatus() {
   s.ros2_rejected_bad_stamp = 119;
   s.ros2_rejected_no_gyro = 120;
   s.ros2_rejected_no_accel = 121;
+  s.fleet_members = 3;
+  s.fleet_buckets_owned = 22;
+  s.fleet_membership_changes = 122;
+  s.fleet_devices_adopted = 123;
+  s.fleet_devices_handed_off = 124;
   s.devices = {MakeDeviceStatus("alpha", 0), MakeDeviceStatus("0123456789abcde", 100)};
   return s;
 }
@@ -302,6 +307,11 @@ TEST(Convert, ServiceStatusRoundTrip) {
   EXPECT_EQ(r.ros2_rejected_bad_stamp, s.ros2_rejected_bad_stamp);
   EXPECT_EQ(r.ros2_rejected_no_gyro, s.ros2_rejected_no_gyro);
   EXPECT_EQ(r.ros2_rejected_no_accel, s.ros2_rejected_no_accel);
+  EXPECT_EQ(r.fleet_members, s.fleet_members);
+  EXPECT_EQ(r.fleet_buckets_owned, s.fleet_buckets_owned);
+  EXPECT_EQ(r.fleet_membership_changes, s.fleet_membership_changes);
+  EXPECT_EQ(r.fleet_devices_adopted, s.fleet_devices_adopted);
+  EXPECT_EQ(r.fleet_devices_handed_off, s.fleet_devices_handed_off);
   ASSERT_EQ(r.devices.size(), s.devices.size());
   for (std::size_t i = 0; i < s.devices.size(); ++i) ExpectSame(r.devices[i], s.devices[i]);
 }

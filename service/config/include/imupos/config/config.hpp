@@ -101,6 +101,23 @@ struct MetricsConfig {
   std::string listen = "127.0.0.1:9464";  // address:port; loopback by default
 };
 
+// Many services sharing the devices of one DDS domain (docs/scaling.md): each device id hashes to
+// one of `buckets` buckets, each bucket is served by one live member (rendezvous hashing over
+// the members' service ids), and each service reads only its buckets' readings through a
+// content-filtered topic. The members find each other by heartbeats on imupos/fleet. Off by
+// default: one service serves every device, as without it.
+struct FleetConfig {
+  bool enabled = false;
+  // The fleet this service belongs to: members of other fleets on the domain are ignored.
+  std::string name = "imupos";
+  std::int32_t buckets = 64;  // every member must use the same number
+  double heartbeat_period_s = 0.2;
+  double lease_s = 1.0;  // a member without a heartbeat for this long is gone
+  // A member that loses a bucket (a new member came) serves it this much longer, so that the new
+  // owner is reading before the old one stops: an overlap rather than a hole.
+  double handoff_s = 0.5;
+};
+
 struct Config {
   core::EstimatorConfig estimator;
   ServiceConfig service;
@@ -108,6 +125,7 @@ struct Config {
   SecurityConfig security;
   HealthConfig health;
   MetricsConfig metrics;
+  FleetConfig fleet;
 };
 
 // One entry of ros2.devices.

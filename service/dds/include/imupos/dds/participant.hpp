@@ -37,6 +37,7 @@ constexpr const char* kStillnessTopic = "imupos/stillness";
 constexpr const char* kStatusTopic = "imupos/status";
 constexpr const char* kCommandTopic = "imupos/command";
 constexpr const char* kCommandReplyTopic = "imupos/command_reply";
+constexpr const char* kFleetTopic = "imupos/fleet";  // fleet.enabled: the members' heartbeats
 
 // DDS profiles: where a participant's traffic may go. The participant profile of DDS profile
 // NAME is kParticipantProfilePrefix + NAME in the loaded XML file; config/imupos_qos.xml ships
@@ -73,6 +74,8 @@ constexpr const char* kProfileStatusWriter = "imupos_status_writer";
 constexpr const char* kProfileStatusReader = "imupos_status_reader";
 constexpr const char* kProfileCommandWriter = "imupos_command_writer";  // command and reply
 constexpr const char* kProfileCommandReader = "imupos_command_reader";
+constexpr const char* kProfileFleetWriter = "imupos_fleet_writer";  // imupos/fleet
+constexpr const char* kProfileFleetReader = "imupos_fleet_reader";
 // ROS 2 interoperability (ros2.enabled, docs/ros2.md): the service's sensor_msgs/Imu reader
 // (BEST_EFFORT: matches BEST_EFFORT and RELIABLE writers), a writer with ROS 2's sensor-data QoS
 // for tests and tools, the service's Odometry / PoseStamped writers (ROS 2's default QoS) and a
@@ -121,8 +124,9 @@ class Participant {
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
       const std::string& profile, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none());
+  // topic: a Topic or a ContentFilteredTopic.
   eprosima::fastdds::dds::DataReader* MakeReader(
-      eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+      eprosima::fastdds::dds::TopicDescription* topic, const std::string& profile,
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none());
 

@@ -83,6 +83,14 @@ struct ServiceStatus {
   std::uint64_t ros2_rejected_no_gyro = 0;
   std::uint64_t ros2_rejected_no_accel = 0;
   std::vector<DeviceStatus> devices;  // every device held, by device_id; at most kMaxStatusDevices
+  // fleet.enabled (docs/scaling.md): members counted alive (0 when off), buckets owned, changes
+  // of the share, devices begun because a change gave their bucket, devices let go when one took
+  // it.
+  std::uint32_t fleet_members = 0;
+  std::uint32_t fleet_buckets_owned = 0;
+  std::uint64_t fleet_membership_changes = 0;
+  std::uint64_t fleet_devices_adopted = 0;
+  std::uint64_t fleet_devices_handed_off = 0;
 };
 
 }  // namespace imupos::dds

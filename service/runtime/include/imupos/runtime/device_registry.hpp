@@ -46,9 +46,10 @@ enum class Admission : std::uint8_t {
 // A device that Sweep found silent.
 struct SilenceEvent {
   enum class Kind : std::uint8_t {
-    kStale,     // newly stale (once per silence)
-    kReleased,  // forgotten: its slot is free again, the caller lets go of what it kept there
-    kEvicted,   // the same, on probation and silent, for a newcomer when all slots were held
+    kStale,      // newly stale (once per silence)
+    kReleased,   // forgotten: its slot is free again, the caller lets go of what it kept there
+    kEvicted,    // the same, on probation and silent, for a newcomer when all slots were held
+    kHandedOff,  // the same, because another service now serves it (fleet.enabled)
   };
   Kind kind = Kind::kStale;
   DeviceKey key;
@@ -79,6 +80,29 @@ class DeviceRegistry {
   // Marks stale and releases by silence at now_ns (service clock). The events, in the order
   // found, stay valid until the next call.
   const std::vector<SilenceEvent>& Sweep(std::int64_t now_ns);
+  // Releases every device held for which keep(const DeviceKey&) is false (fleet.enabled: its
+  // bucket went to another member). The events (kHandedOff) stay valid until the next call of
+  // Sweep or HandOff; allocates nothing.
+  template <class Keep>
+  const std::vector<SilenceEvent>& HandOff(Keep&& keep) {
+    events_.clear();
+    for (auto it = devices_.begin(); it != devices_.end();) {
+      if (keep(it->first)) {
+        ++it;
+        continue;
+      }
+      SilenceEvent event;
+      event.kind = SilenceEvent::Kind::kHandedOff;
+      event.key = it->first;
+      event.slot = it->second.slot;
+      event.counters = it->second.tracker.counters();
+      events_.push_back(event);
+      free_slots_.push_back(it->second.slot);
+      ++devices_handed_off_;
+      it = devices_.erase(it);
+    }
+    return events_;
+  }
   // The tracker of a device held, or nullptr; creates nothing.
   // The slot of a device held, in *slot; false when it is not held.
   bool FindSlot(const DeviceKey& key, std::size_t* slot) const noexcept {
@@ -108,6 +132,7 @@ class DeviceRegistry {
   std::uint64_t devices_created() const noexcept { return devices_created_; }
   std::uint64_t devices_released() const noexcept { return devices_released_; }
   std::uint64_t devices_evicted() const noexcept { return devices_evicted_; }
+  std::uint64_t devices_handed_off() const noexcept { return devices_handed_off_; }
   std::uint64_t devices_refused() const noexcept { return refused_.size(); }
   std::uint64_t samples_refused() const noexcept { return samples_refused_; }
   std::uint64_t samples_bad_device_id() const noexcept { return samples_bad_device_id_; }
@@ -133,6 +158,7 @@ class DeviceRegistry {
   std::uint64_t devices_created_ = 0;
   std::uint64_t devices_released_ = 0;
   std::uint64_t devices_evicted_ = 0;
+  std::uint64_t devices_handed_off_ = 0;
   std::uint64_t samples_refused_ = 0;
   std::uint64_t samples_bad_device_id_ = 0;
 };
