@@ -10,6 +10,8 @@
 #                integration)
 #   docker       the image, the compose file and its topology without a Docker engine (label
 #                docker)
+#   fleet        three services in three network namespaces sharing the devices (root and
+#                ip netns; skipped without them; label fleet, docs/scaling.md)
 #   fuzz         libFuzzer targets (IMUPOS_FUZZ, clang only; tests/fuzz/run.sh, docs/fuzzing.md):
 #                their seeds and saved regressions replayed (label fuzz)
 # tests/support is shared by the DDS tiers and bench/ (DDS profile, domains, child processes,
@@ -25,6 +27,7 @@ if(IMUPOS_BUILD_DDS)
   add_subdirectory(integration)
   add_subdirectory(clients)
   add_subdirectory(docker)
+  add_subdirectory(fleet)
 endif()
 if(IMUPOS_FUZZ)
   add_subdirectory(fuzz)

@@ -104,7 +104,7 @@ void Announce(const Options& options, const std::vector<std::string>& ids, const
 std::vector<std::string> DeviceIds(const Options& options) {
   if (!options.device_id.empty()) return {options.device_id};
   std::vector<std::string> ids;
-  for (long d = 0; d < options.devices; ++d) ids.push_back("headset-" + std::to_string(d));
+  for (long d = 0; d < options.devices; ++d) ids.push_back(options.id_prefix + std::to_string(d));
   return ids;
 }
 

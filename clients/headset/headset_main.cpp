@@ -62,6 +62,16 @@ void AddSourceOptions(CLI::App& app, Options* a) {
 void AddSendOptions(CLI::App& app, Options* a) {
   cli::AddInt(app, "--devices", &a->devices, 1, 1024, "N devices headset-0 .. headset-(N-1)")
       ->group("Devices");
+  app.add_option("--id-prefix", a->id_prefix,
+                 "ids of --devices: PREFIX0 .. PREFIX(N-1) (default headset-; several headsets "
+                 "on one domain each need their own)")
+      ->type_name("PREFIX")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.size() <= 10 ? std::string() : std::string("at most 10 characters");
+          },
+          "at most 10 characters"))
+      ->group("Devices");
   imupos::clients::AddDeviceId(app, "--device-id", &a->device_id,
                                "one device with this id (at most 15 characters)")
       ->group("Devices");

@@ -18,6 +18,7 @@ struct Options {
   std::string csv;
   long devices = 1;
   std::string device_id;
+  std::string id_prefix = "headset-";  // --devices: ids id_prefix + 0 .. N-1
   double speed = 1.0;
   long batch = 0;           // 0: single readings
   clients::DdsOptions dds;  // --domain, --qos, --dds-profile

@@ -17,6 +17,7 @@ void FleetMembership::OnHeartbeat(const FleetHeartbeat& heartbeat, std::int64_t 
   Peer& peer = peers_[heartbeat.service_id];
   peer.last_ns = now_ns;
   peer.leaving = heartbeat.leaving;
+  for (const std::string& name : heartbeat.view) named_[name] = now_ns;
   peer.counts_self =
       std::find(heartbeat.view.begin(), heartbeat.view.end(), config_.self) != heartbeat.view.end();
 }
@@ -48,7 +49,17 @@ bool FleetMembership::Update(std::int64_t now_ns) {
   members_ = std::move(members);
 
   const dds::BucketSet before_serving = serving_;
-  if (!settled_ && now_ns - start_ns_ < config_.settle_ns) return false;
+  if (!settled_) {
+    const std::int64_t waited_ns = now_ns - start_ns_;
+    bool all_heard = true;
+    for (const auto& [name, at] : named_) {
+      const bool live_name = now_ns - at <= config_.lease_ns;
+      if (live_name && name != config_.self && peers_.count(name) == 0) all_heard = false;
+    }
+    if (waited_ns < config_.settle_ns || (!all_heard && waited_ns < 3 * config_.settle_ns)) {
+      return false;
+    }
+  }
   const dds::BucketSet owned = dds::OwnedBuckets(members_, config_.self, config_.buckets);
   if (owned != owned_ || !settled_) {
     for (std::uint32_t b = 0; b < config_.buckets; ++b) {

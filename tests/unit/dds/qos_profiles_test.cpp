@@ -40,7 +40,8 @@ TEST(QosProfiles, EveryNamedProfileIsShipped) {
        {kProfileImuWriter, kProfileImuReader, kProfileImuBatchWriter, kProfileImuBatchReader,
         kProfilePoseWriter, kProfilePoseReader, kProfileStateWriter, kProfileStateReader,
         kProfileStatusWriter, kProfileStatusReader, kProfileRos2ImuReader, kProfileRos2ImuWriter,
-        kProfileRos2OutputWriter, kProfileRos2OutputReader}) {
+        kProfileRos2OutputWriter, kProfileRos2OutputReader, kProfileFleetWriter,
+        kProfileFleetReader}) {
     EXPECT_NE(xml.find(std::string("profile_name=\"") + profile + "\""), std::string::npos)
         << profile;
   }

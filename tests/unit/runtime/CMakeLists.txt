@@ -6,7 +6,8 @@ add_executable(imupos_runtime_unit_tests log_test.cpp
   device_tracker_test.cpp
   sample_queue_test.cpp
   state_store_test.cpp
-  health_test.cpp)
+  health_test.cpp
+  fleet_test.cpp)
 target_link_libraries(imupos_runtime_unit_tests PRIVATE imupos::runtime GTest::gtest
                       GTest::gtest_main imupos::build_flags)
 # The worker's private parts (health files, latency counts) are tested from the runtime's src/.

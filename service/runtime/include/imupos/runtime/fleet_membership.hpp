@@ -4,7 +4,8 @@
 // handoff_ns those it just lost (the new owner reads before the old one stops). Until settle_ns
 // after its start a member serves nothing: it first hears who is there, so that a member joining
 // a running fleet does not serve every device for a moment. Pure: no DDS, no clock (every time is
-// passed in), no threads.
+// passed in), no threads. Settled also needs every member named in a heard heartbeat's view to be
+// heard itself (discovery may bring the members one by one), or three times settle_ns to pass.
 #pragma once
 
 #include <cstdint>
@@ -72,6 +73,7 @@ class FleetMembership {
   const FleetMembershipConfig config_;
   const std::int64_t start_ns_;
   std::map<std::string, Peer> peers_;
+  std::map<std::string, std::int64_t> named_;       // members named in heard views -> when last
   std::map<std::uint32_t, std::int64_t> draining_;  // bucket lost -> served until then
   std::vector<std::string> members_;
   dds::BucketSet owned_;
