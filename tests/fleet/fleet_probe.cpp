@@ -64,6 +64,7 @@ struct Seen {
   // device -> service -> time of the last pose this client received from it
   std::map<std::string, std::map<std::string, double>> pose_at;
   std::uint64_t poses_unattributed = 0;
+  std::map<std::string, imupos::dds::ServiceStatus> last_status;  // devices left out
 };
 
 class StatusListener : public fdds::DataReaderListener {
@@ -79,6 +80,9 @@ class StatusListener : public fdds::DataReaderListener {
       const double now = Now();
       std::lock_guard<std::mutex> lock(seen_->mutex);
       seen_->service_of[PrefixOf(info.publication_handle)] = status.service_id;
+      imupos::dds::ServiceStatus& last = seen_->last_status[status.service_id];
+      last = status;
+      last.devices.clear();
       for (const imupos::dds::DeviceStatus& d : status.devices) {
         Seen::Serving& s = seen_->serving[d.device_id][status.service_id];
         if (d.poses_published > s.published || (d.poses_published > 0 && s.grew_at < 0)) {
@@ -141,11 +145,13 @@ struct Census {
   std::size_t served_once = 0;
   std::size_t served_twice = 0;
   std::size_t missing = 0;
+  std::size_t client_missing = 0;  // no pose reached this client within the window
   std::map<std::string, std::size_t> per_member;
   std::string Text() const {
     std::ostringstream o;
     o << "devices=" << served_once + served_twice << " once=" << served_once
-      << " twice=" << served_twice << " missing=" << missing << " per_member";
+      << " twice=" << served_twice << " missing=" << missing << " client_missing=" << client_missing
+      << " per_member";
     for (const auto& [m, n] : per_member) o << " " << m << ":" << n;
     return o.str();
   }
@@ -159,8 +165,18 @@ Census Count(Seen& seen, const Args& args, double now) {
     if (members.size() > 1) ++c.served_twice;
     for (const std::string& m : members) ++c.per_member[m];
   }
+  // Missing: no member's poses_published of the device grew within the window (the service
+  // side). What reached this client is counted apart: on a loaded machine the client itself
+  // falls behind, which says nothing of the fleet.
   const std::size_t served = c.served_once + c.served_twice;
   c.missing = served < static_cast<std::size_t>(args.devices) ? args.devices - served : 0;
+  std::size_t posed = 0;
+  for (const auto& [device, by_service] : seen.pose_at) {
+    bool recent = false;
+    for (const auto& [service, at] : by_service) recent = recent || now - at <= args.window_s;
+    if (recent) ++posed;
+  }
+  c.client_missing = posed < static_cast<std::size_t>(args.devices) ? args.devices - posed : 0;
   return c;
 }
 
@@ -171,7 +187,7 @@ bool Settle(Seen& seen, const Args& args, double timeout_s, std::size_t members)
       std::lock_guard<std::mutex> lock(seen.mutex);
       const Census c = Count(seen, args, Now());
       if (c.served_once == static_cast<std::size_t>(args.devices) && c.served_twice == 0 &&
-          c.per_member.size() == members) {
+          c.missing == 0 && c.per_member.size() == members) {
         std::printf("SETTLED after_s=%.2f %s\n", Now() - start, c.Text().c_str());
         return true;
       }
@@ -189,6 +205,7 @@ bool Steady(Seen& seen, const Args& args, double duration_s) {
   const double start = Now();
   std::size_t worst_twice = 0;
   std::size_t worst_missing = 0;
+  std::size_t worst_client_missing = 0;
   Census last;
   while (Now() - start < duration_s) {
     {
@@ -196,12 +213,15 @@ bool Steady(Seen& seen, const Args& args, double duration_s) {
       last = Count(seen, args, Now());
       worst_twice = std::max(worst_twice, last.served_twice);
       worst_missing = std::max(worst_missing, last.missing);
+      worst_client_missing = std::max(worst_client_missing, last.client_missing);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   const bool ok = worst_twice == 0 && worst_missing == 0;
-  std::printf("STEADY %s seconds=%.1f worst_twice=%zu worst_missing=%zu %s\n", ok ? "ok" : "FAILED",
-              duration_s, worst_twice, worst_missing, last.Text().c_str());
+  std::printf(
+      "STEADY %s seconds=%.1f worst_twice=%zu worst_missing=%zu worst_client_missing=%zu %s\n",
+      ok ? "ok" : "FAILED", duration_s, worst_twice, worst_missing, worst_client_missing,
+      last.Text().c_str());
   return ok;
 }
 
@@ -221,6 +241,7 @@ bool Takeover(Seen& seen, const Args& args, const std::string& victim, double ti
   std::map<std::string, double> served_at;
   std::map<std::string, double> pose_from_new_at;
   std::map<std::string, double> victim_last_at;
+  std::map<std::string, double> victim_last_pose_at;  // the last pose received from the victim
   while (Now() - t0 < timeout_s &&
          (served_at.size() < devices.size() || pose_from_new_at.size() < devices.size())) {
     {
@@ -234,6 +255,7 @@ bool Takeover(Seen& seen, const Args& args, const std::string& victim, double ti
           }
         }
         for (const auto& [service, at] : seen.pose_at[device]) {
+          if (service == victim) victim_last_pose_at[device] = at;
           if (service != victim && at > t0 && pose_from_new_at.count(device) == 0) {
             pose_from_new_at[device] = at;
           }
@@ -267,15 +289,25 @@ bool Takeover(Seen& seen, const Args& args, const std::string& victim, double ti
   double served_p50, served_max, pose_p50, pose_max;
   stats(served_at, t0, &served_p50, &served_max);
   stats(pose_from_new_at, t0, &pose_p50, &pose_max);
+  // The client's hole: from the victim's last pose to the new server's first, per device.
+  std::vector<double> holes;
+  for (const auto& [device, at] : pose_from_new_at) {
+    const auto last = victim_last_pose_at.find(device);
+    if (last != victim_last_pose_at.end()) holes.push_back(at - last->second);
+  }
+  std::sort(holes.begin(), holes.end());
+  const double hole_p50 = holes.empty() ? -1 : holes[holes.size() / 2];
+  const double hole_max = holes.empty() ? -1 : holes.back();
   const bool ok = !devices.empty() && served_at.size() == devices.size() &&
                   pose_from_new_at.size() == devices.size();
   std::printf(
       "TAKEOVER %s victim=%s devices=%zu served=%zu service_side_p50_s=%.2f "
       "service_side_max_s=%.2f "
       "poses_reached=%zu client_side_p50_s=%.2f client_side_max_s=%.2f overlapped=%zu "
-      "max_overlap_s=%.2f\n",
+      "max_overlap_s=%.2f pose_hole_p50_s=%.2f pose_hole_max_s=%.2f\n",
       ok ? "ok" : "FAILED", victim.c_str(), devices.size(), served_at.size(), served_p50,
-      served_max, pose_from_new_at.size(), pose_p50, pose_max, overlapped, max_overlap);
+      served_max, pose_from_new_at.size(), pose_p50, pose_max, overlapped, max_overlap, hole_p50,
+      hole_max);
   return ok;
 }
 
@@ -350,6 +382,20 @@ int main(int argc, char** argv) {
     }
     done.store(true);
     census.join();
+    {
+      std::lock_guard<std::mutex> lock(seen.mutex);
+      for (const auto& [id, st] : seen.last_status) {
+        std::printf(
+            "MEMBER %s devices_active=%u fleet_members=%u fleet_buckets_owned=%u "
+            "fleet_membership_changes=%llu fleet_devices_adopted=%llu "
+            "fleet_devices_handed_off=%llu samples_queue_overflow=%llu\n",
+            id.c_str(), st.devices_active, st.fleet_members, st.fleet_buckets_owned,
+            static_cast<unsigned long long>(st.fleet_membership_changes),
+            static_cast<unsigned long long>(st.fleet_devices_adopted),
+            static_cast<unsigned long long>(st.fleet_devices_handed_off),
+            static_cast<unsigned long long>(st.samples_queue_overflow));
+      }
+    }
     std::printf("DONE %s unattributed_poses=%llu\n", all_ok ? "ok" : "FAILED",
                 static_cast<unsigned long long>(seen.poses_unattributed));
     return all_ok ? 0 : 1;

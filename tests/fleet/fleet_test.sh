@@ -102,7 +102,7 @@ for m in "${members[@]}"; do start_member "$m" 1; done
 mkfifo "$work/probe.in"
 ip netns exec "$ns_dev" env ROS_DISCOVERY_SERVER="$server" \
   "$BUILD_DIR/tests/fleet/imupos_fleet_probe" --domain "$domain" --dds-profile network_udp \
-  --devices 300 --window 1.0 <"$work/probe.in" >"$work/probe.out" 2>"$work/probe.log" &
+  --devices 300 --window 1.5 <"$work/probe.in" >"$work/probe.out" 2>"$work/probe.log" &
 pids+=($!)
 exec 3>"$work/probe.in"
 wait_line() {  # $1 pattern, $2 seconds: the observer's next answer
@@ -162,6 +162,7 @@ kill -KILL "${member_pid[c]}"
 ask "" "TAKEOVER" 20 | sed 's/^/SIGKILL /' | tee -a "$work/figures"
 ask "steady 3" "STEADY" 12 | tee -a "$work/figures"
 ask "quit" "DONE" 10 | tee -a "$work/figures"
+grep "^MEMBER" "$work/probe.out" | tee -a "$work/figures"
 
 [ -n "${FLEET_FIGURES:-}" ] && cat "$work/figures" >>"$FLEET_FIGURES"
 if grep -q "FAILED" "$work/figures"; then fail "a check failed: $(grep FAILED "$work/figures")"; fi

@@ -100,11 +100,15 @@ void Fleet::Start() {
 void Fleet::Leave() {
   if (!thread_.joinable()) return;
   const auto limit = std::chrono::steady_clock::now() +
-                     std::chrono::nanoseconds(core::SToNs(config_.lease_s + config_.handoff_s));
+                     std::chrono::nanoseconds(core::SToNs(config_.lease_s + 2 * config_.handoff_s));
   std::unique_lock<std::mutex> lock(mutex_);
   membership_.Leave(SteadyNs());
   next_heartbeat_ns_ = 0;  // at the next tick
   const bool done = wake_.wait_until(lock, limit, [this] { return membership_.HandedOver(); });
+  // Then the hand-off time, until the share serves nothing and the worker has let go of all.
+  wake_.wait_until(lock, limit, [this] {
+    return share_.ServesNothing() && share_.acknowledged() >= share_.version();
+  });
   Log(done ? LogLevel::kInfo : LogLevel::kWarn,
       done ? "fleet %s: left; the other members serve this member's devices now"
            : "fleet %s: left without every member confirming within %g s",
@@ -126,6 +130,8 @@ void Fleet::Run() {
   while (!stop_) {
     Tick(SteadyNs());
     wake_.notify_all();
+    // Woken by Stop; Leave's conditions (the worker's acknowledgement too) are looked at every
+    // tick.
     wake_.wait_for(lock, std::chrono::nanoseconds(kTickNs), [this] { return stop_; });
   }
 }

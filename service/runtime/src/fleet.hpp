@@ -40,6 +40,19 @@ class FleetShare {
   std::uint64_t version() const noexcept { return version_.load(std::memory_order_acquire); }
 
   void Publish(const FleetMembership& membership) noexcept;
+  // The worker has handed off every device the share of `version` does not serve.
+  void Acknowledge(std::uint64_t version) const noexcept {
+    acknowledged_.store(version, std::memory_order_release);
+  }
+  std::uint64_t acknowledged() const noexcept {
+    return acknowledged_.load(std::memory_order_acquire);
+  }
+  bool ServesNothing() const noexcept {
+    for (const auto& word : serving_) {
+      if (word.load(std::memory_order_relaxed) != 0) return false;
+    }
+    return true;
+  }
 
  private:
   using Words = std::array<std::atomic<std::uint64_t>, dds::kMaxFleetBuckets / 64>;
@@ -60,6 +73,7 @@ class FleetShare {
   std::atomic<std::uint32_t> owned_{0};
   std::atomic<std::uint64_t> changes_{0};
   std::atomic<std::uint64_t> version_{0};
+  mutable std::atomic<std::uint64_t> acknowledged_{0};
 };
 
 class Fleet {
@@ -79,9 +93,10 @@ class Fleet {
   const FleetShare& share() const { return share_; }
 
   void Start();
-  // Announces that this member leaves and waits (at most lease_s + handoff_s) until the others
-  // count it out, so that its devices are read by them before it stops reading; then serves
-  // nothing. The worker keeps running meanwhile.
+  // Announces that this member leaves and waits (at most lease_s + 2 handoff_s) until the others
+  // count it out, so that its devices are read by them before it stops reading, then handoff_s
+  // more (the overlap), until the worker has handed every device off (unregistered: a subscriber
+  // takes it from its new server at once). The worker keeps running meanwhile.
   void Leave();
   void Stop();
 

@@ -34,6 +34,7 @@ void FleetMembership::Leave(std::int64_t now_ns) {
   if (leaving_) return;
   leaving_ = true;
   leave_ns_ = now_ns;
+  left_owned_ = owned_;
 }
 
 bool FleetMembership::Update(std::int64_t now_ns) {
@@ -51,7 +52,8 @@ bool FleetMembership::Update(std::int64_t now_ns) {
   const dds::BucketSet before_serving = serving_;
   if (!settled_) {
     const std::int64_t waited_ns = now_ns - start_ns_;
-    bool all_heard = true;
+    // Nobody heard yet: discovery may take longer than one settle time.
+    bool all_heard = !peers_.empty();
     for (const auto& [name, at] : named_) {
       const bool live_name = now_ns - at <= config_.lease_ns;
       if (live_name && name != config_.self && peers_.count(name) == 0) all_heard = false;
@@ -72,6 +74,12 @@ bool FleetMembership::Update(std::int64_t now_ns) {
     if (settled_) ++changes_;
     owned_ = owned;
     settled_ = true;
+  }
+  // Leaving: what it owned stays served until the others count it out, and hand-off time more.
+  if (leaving_ && !HandedOver()) {
+    for (std::uint32_t b = 0; b < config_.buckets; ++b) {
+      if (left_owned_.Has(b)) draining_[b] = now_ns + config_.handoff_ns;
+    }
   }
   dds::BucketSet serving = owned_;
   for (auto it = draining_.begin(); it != draining_.end();) {

@@ -502,6 +502,7 @@ void Worker::Housekeeping(std::int64_t now_ns) {
          registry_.HandOff([this](const DeviceKey& key) { return fleet_->Serves(key); })) {
       Release(event);
     }
+    fleet_->Acknowledge(fleet_version_);
   }
   if (saver_ != nullptr) {  // a device that went quiet: its last readings' state
     registry_.ForEach([&](const DeviceKey& key, std::size_t slot, const DeviceTracker&) {

@@ -219,6 +219,13 @@ TEST(FleetMembership, ANewMemberWaitsForEveryMemberItsPeersNameBeforeTakingAShar
   EXPECT_TRUE(late.Update(3000 * kMs));
 }
 
+TEST(FleetMembership, AMemberThatHearsNobodyServesAloneAfterThreeSettleTimes) {
+  FleetMembership m(MemberConfig("fleet-a"), 0);
+  EXPECT_FALSE(m.Update(2999 * kMs));
+  EXPECT_TRUE(m.Update(3000 * kMs));
+  EXPECT_EQ(m.serving().Count(), kBuckets);
+}
+
 TEST(FleetMembership, AMemberWhoseHeartbeatsStopIsGoneAfterTheLeaseAndItsBucketsAdopted) {
   FleetMembership m(MemberConfig("fleet-a"), 0);
   m.OnHeartbeat(Beat("fleet-b"), 900 * kMs);
@@ -235,16 +242,16 @@ TEST(FleetMembership, AMemberWhoseHeartbeatsStopIsGoneAfterTheLeaseAndItsBuckets
 
 TEST(FleetMembership, ABucketLostToANewMemberIsServedForTheHandOffThenLetGo) {
   FleetMembership m(MemberConfig("fleet-a"), 0);
-  m.Update(1000 * kMs);
+  m.Update(3000 * kMs);
   EXPECT_EQ(m.serving().Count(), kBuckets);
-  m.OnHeartbeat(Beat("fleet-b"), 1200 * kMs);
-  m.Update(1200 * kMs);
+  m.OnHeartbeat(Beat("fleet-b"), 3200 * kMs);
+  m.Update(3200 * kMs);
   const dds::BucketSet owned = dds::OwnedBuckets({"fleet-a", "fleet-b"}, "fleet-a", kBuckets);
   EXPECT_EQ(m.owned(), owned);
   EXPECT_EQ(m.serving().Count(), kBuckets);  // the overlap
-  m.OnHeartbeat(Beat("fleet-b"), 1600 * kMs);
-  EXPECT_FALSE(m.Update(1650 * kMs));
-  EXPECT_TRUE(m.Update(1700 * kMs));
+  m.OnHeartbeat(Beat("fleet-b"), 3600 * kMs);
+  EXPECT_FALSE(m.Update(3650 * kMs));
+  EXPECT_TRUE(m.Update(3700 * kMs));
   EXPECT_EQ(m.serving(), owned);
 }
 
@@ -257,9 +264,13 @@ TEST(FleetMembership, ALeavingMemberIsHandedOverOnceThePeersCountItOut) {
   EXPECT_EQ(m.owned().Count(), 0u);
   EXPECT_GT(m.serving().Count(), 0u);  // until the hand-off time
   EXPECT_FALSE(m.HandedOver());        // fleet-b still counts it
-  m.OnHeartbeat(Beat("fleet-b", {"fleet-b"}), 1200 * kMs);
+  m.Update(1900 * kMs);                // past the hand-off time, not handed over: still served
+  EXPECT_EQ(m.serving(), dds::OwnedBuckets({"fleet-a", "fleet-b"}, "fleet-a", kBuckets));
+  m.OnHeartbeat(Beat("fleet-b", {"fleet-b"}), 2000 * kMs);
   EXPECT_TRUE(m.HandedOver());
-  m.Update(1700 * kMs);
+  m.Update(2000 * kMs);
+  EXPECT_GT(m.serving().Count(), 0u);
+  m.Update(2400 * kMs);
   EXPECT_EQ(m.serving().Count(), 0u);
 }
 

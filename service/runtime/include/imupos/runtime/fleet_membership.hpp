@@ -5,7 +5,8 @@
 // after its start a member serves nothing: it first hears who is there, so that a member joining
 // a running fleet does not serve every device for a moment. Pure: no DDS, no clock (every time is
 // passed in), no threads. Settled also needs every member named in a heard heartbeat's view to be
-// heard itself (discovery may bring the members one by one), or three times settle_ns to pass.
+// heard itself (discovery may bring the members one by one), and at least one member heard, or
+// three times settle_ns to pass (the first member of a fleet serves alone after that).
 #pragma once
 
 #include <cstdint>
@@ -43,7 +44,7 @@ class FleetMembership {
   // another bucket count are ignored (the last is counted in mismatched()).
   void OnHeartbeat(const FleetHeartbeat& heartbeat, std::int64_t now_ns);
   // This member stops: it owns nothing from now on (the others take its buckets when they see
-  // its heartbeat say so), and serves nothing once handoff_ns have passed.
+  // its heartbeat say so), serves what it owned until HandedOver(), and nothing handoff_ns later.
   void Leave(std::int64_t now_ns);
 
   // Expires members and recomputes the shares at now_ns; true when the buckets served changed.
@@ -79,6 +80,7 @@ class FleetMembership {
   dds::BucketSet owned_;
   dds::BucketSet serving_;
   dds::BucketSet adopted_;
+  dds::BucketSet left_owned_;  // owned when Leave was called
   bool settled_ = false;
   bool leaving_ = false;
   std::int64_t leave_ns_ = 0;
