@@ -181,6 +181,11 @@ std::string ToJson(const dds::ServiceStatus& s) {
   o.Field("ros2_rejected_bad_stamp", s.ros2_rejected_bad_stamp);
   o.Field("ros2_rejected_no_gyro", s.ros2_rejected_no_gyro);
   o.Field("ros2_rejected_no_accel", s.ros2_rejected_no_accel);
+  o.Field("fleet_members", s.fleet_members);
+  o.Field("fleet_buckets_owned", s.fleet_buckets_owned);
+  o.Field("fleet_membership_changes", s.fleet_membership_changes);
+  o.Field("fleet_devices_adopted", s.fleet_devices_adopted);
+  o.Field("fleet_devices_handed_off", s.fleet_devices_handed_off);
   o.Raw("devices") << '[';
   for (std::size_t i = 0; i < s.devices.size(); ++i) {
     if (i > 0) out << ',';
