@@ -11,3 +11,6 @@ add_test(NAME fleet.ThreeNamespacesServeEachDeviceOnceAndTakeOverAStoppedMember
 set_tests_properties(fleet.ThreeNamespacesServeEachDeviceOnceAndTakeOverAStoppedMember PROPERTIES
   LABELS fleet TIMEOUT 240 SKIP_RETURN_CODE 77 RESOURCE_LOCK imupos_integration
   ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR};IMUPOS_SOURCE_DIR=${IMUPOS_SOURCE_DIR};WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work")
+# The loopback guard watches it too: its processes bind off loopback, but in namespaces of their
+# own with no route off the host, which the guard accepts as contained.
+imupos_guard_dds_tests()

@@ -18,14 +18,17 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 [ "$(id -u)" -eq 0 ] || skip "needs root to create network namespaces (ip netns)"
 command -v ip >/dev/null || skip "no ip command (iproute2)"
-command -v fastdds >/dev/null || skip "no fastdds tool (Debian fastdds-tools) for the discovery server"
+command -v fast-discovery-server >/dev/null ||
+  skip "no fast-discovery-server (Debian fastdds-tools) for the discovery server"
 
+work="$WORK_DIR/fleet"
+rm -rf "$work"
+mkdir -p "$work"
 tag="imfl$$"
 ns_br="$tag-br" ns_dev="$tag-dev"
 members=(a b c)
 made_ns=()
 pids=()
-work="$WORK_DIR/fleet"
 cleanup() {
   local pid
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
@@ -44,26 +47,31 @@ trap cleanup EXIT
 
 if ! ip netns add "$ns_br" 2>/dev/null; then skip "cannot create a network namespace here"; fi
 made_ns+=("$ns_br")
-ip -n "$ns_br" link set lo up
-ip -n "$ns_br" link add fbr0 type bridge
-ip -n "$ns_br" addr add 10.213.19.254/24 dev fbr0
-ip -n "$ns_br" link set fbr0 up
 # One veth per namespace: eth0 inside, its peer on the bridge.
 join() {  # $1 namespace, $2 host number
-  ip netns add "$1"
+  ip netns add "$1" || return 1
   made_ns+=("$1")
-  ip -n "$1" link set lo up
-  ip -n "$ns_br" link add "p$2" type veth peer name eth0 netns "$1"
-  ip -n "$ns_br" link set "p$2" master fbr0 up
-  ip -n "$1" addr add "10.213.19.$2/24" dev eth0
-  ip -n "$1" link set eth0 up
+  ip -n "$1" link set lo up &&
+    ip -n "$ns_br" link add "p$2" type veth peer name eth0 netns "$1" &&
+    ip -n "$ns_br" link set "p$2" master fbr0 up &&
+    ip -n "$1" addr add "10.213.19.$2/24" dev eth0 &&
+    ip -n "$1" link set eth0 up
 }
-n=1
-for m in "${members[@]}"; do join "$tag-$m" "$n"; n=$((n + 1)); done
-join "$ns_dev" 10
+make_net() {
+  ip -n "$ns_br" link set lo up &&
+    ip -n "$ns_br" link add fbr0 type bridge &&
+    ip -n "$ns_br" addr add 10.213.19.254/24 dev fbr0 &&
+    ip -n "$ns_br" link set fbr0 up || return 1
+  local n=1 m
+  for m in "${members[@]}"; do
+    join "$tag-$m" "$n" || return 1
+    n=$((n + 1))
+  done
+  join "$ns_dev" 10
+}
+make_net 2>"$work/net.log" ||
+  skip "cannot make the veth bridge between namespaces here: $(tail -1 "$work/net.log")"
 
-rm -rf "$work"
-mkdir -p "$work"
 domain=42
 server="10.213.19.254:11811"
 # UDP only: separate hosts share no /dev/shm (network_udp), every participant a client of the
