@@ -38,6 +38,10 @@ ImuSender::ImuSender(const ImuSenderOptions& options, const std::vector<std::str
     participant_.emplace(static_cast<int>(options.dds.domain), options.dds.dds_profile,
                          options.participant_name, SecurityFilesOf(options.dds.security));
     dds::Participant& p = *participant_;
+    if (p.get()->register_content_filter_factory(dds::kFleetFilterClass, &fleet_filter_) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw dds::DdsError("cannot register the fleet's content filter class");
+    }
     const char* profile = batch_ > 0 ? dds::kProfileImuBatchWriter : dds::kProfileImuWriter;
     fdds::Topic* topic = batch_ > 0
                              ? p.MakeTopic(dds::kImuBatchTopic, new msg::ImuBatchPubSubType())

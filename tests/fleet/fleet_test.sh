@@ -145,7 +145,20 @@ ask() {  # $1 command, $2 the line it answers with, $3 seconds
   fail "no $2 answer to '$1' in $3 s: $(tail -3 "$work/probe.out")"
 }
 ask "settle 60 3" "SETTLE" 65 | tee -a "$work/figures"
+# What each host receives (bytes on its eth0 over 2 s): a member reads only its share when the
+# publishers filter on their side too.
+rx() { ip netns exec "$1" cat /sys/class/net/eth0/statistics/rx_bytes; }
+declare -A rx0
+for m in "${members[@]}"; do rx0[$m]="$(rx "$tag-$m")"; done
+tx0="$(ip netns exec "$ns_dev" cat /sys/class/net/eth0/statistics/tx_bytes)"
 ask "steady 3" "STEADY" 12 | tee -a "$work/figures"
+traffic="TRAFFIC seconds_since_settle"
+elapsed=4.5  # the steady answer: its 1.5 s window and 3 s
+for m in "${members[@]}"; do
+  traffic="$traffic fleet-$m:rx_kB_s=$(( ($(rx "$tag-$m") - rx0[$m]) * 2 / 9 / 1000 ))"
+done
+tx1="$(ip netns exec "$ns_dev" cat /sys/class/net/eth0/statistics/tx_bytes)"
+echo "$traffic devices_host:tx_kB_s=$(( (tx1 - tx0) * 2 / 9 / 1000 ))" | tee -a "$work/figures"
 
 # SIGTERM: the member announces it leaves, waits until the others count it out, then stops.
 # The answer to a stop counts from when the observer reads it: before the signal.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bitset>
+#include <cstdlib>
 #include <cstring>
 
 namespace imupos::dds {
@@ -132,14 +133,15 @@ bool FleetFilter::evaluate(const SerializedPayload& payload, const FilterSampleI
   const std::optional<std::string_view> id = PayloadDeviceId(payload.data, payload.length);
   bool pass = true;
   if (id) {
-    const std::uint32_t b = DeviceBucket(*id, buckets_);
+    const std::uint32_t b = DeviceBucket(*id, buckets_.load(std::memory_order_relaxed));
     pass = (words_[b / 64].load(std::memory_order_relaxed) >> (b % 64) & 1U) != 0;
   }
   if (pass) passed_.fetch_add(1, std::memory_order_relaxed);
   return pass;
 }
 
-void FleetFilter::Assign(const BucketSet& owned) noexcept {
+void FleetFilter::Assign(const BucketSet& owned, std::uint32_t buckets) noexcept {
+  buckets_.store(buckets, std::memory_order_relaxed);
   for (std::size_t i = 0; i < words_.size(); ++i) {
     words_[i].store(owned.words()[i], std::memory_order_relaxed);
   }
@@ -158,14 +160,20 @@ ReturnCode_t FleetFilterFactory::create_content_filter(const char* filter_class_
   if (filter_expression != nullptr && std::strcmp(filter_expression, kFleetFilterExpression) != 0) {
     return ReturnCode_t::RETCODE_BAD_PARAMETER;
   }
-  if (filter_parameters.length() != 1 || filter_parameters[0] == nullptr) {
+  if (filter_parameters.length() != 2 || filter_parameters[0] == nullptr ||
+      filter_parameters[1] == nullptr) {
     return ReturnCode_t::RETCODE_BAD_PARAMETER;
   }
   const std::optional<BucketSet> owned = BucketSet::FromParameter(filter_parameters[0]);
-  if (!owned) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  char* end = nullptr;
+  const unsigned long buckets = std::strtoul(filter_parameters[1], &end, 10);
+  if (!owned || end == filter_parameters[1] || *end != '\0' || buckets < 1 ||
+      buckets > kMaxFleetBuckets) {
+    return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  }
   auto* filter = static_cast<FleetFilter*>(filter_instance);
-  if (filter == nullptr) filter = new FleetFilter(buckets_);
-  filter->Assign(*owned);
+  if (filter == nullptr) filter = new FleetFilter();
+  filter->Assign(*owned, static_cast<std::uint32_t>(buckets));
   filter_instance = filter;
   return ReturnCode_t::RETCODE_OK;
 }
@@ -174,6 +182,10 @@ ReturnCode_t FleetFilterFactory::delete_content_filter(const char* /*filter_clas
                                                        fdds::IContentFilter* filter_instance) {
   delete static_cast<FleetFilter*>(filter_instance);
   return ReturnCode_t::RETCODE_OK;
+}
+
+std::vector<std::string> FleetFilterParameters(const BucketSet& serving, std::uint32_t buckets) {
+  return {serving.ToParameter(), std::to_string(buckets)};
 }
 
 }  // namespace imupos::dds

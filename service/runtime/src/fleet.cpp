@@ -57,7 +57,6 @@ Fleet::Fleet(const config::FleetConfig& config, const std::string& service_id,
              dds::Participant* participant, fdds::Topic* imu, fdds::Topic* batch)
     : config_(config),
       service_id_(service_id.substr(0, 31)),
-      factory_(static_cast<std::uint32_t>(config.buckets)),
       participant_(participant->get()),
       share_(static_cast<std::uint32_t>(config.buckets)),
       membership_(MembershipConfigOf(config, service_id), SteadyNs()) {
@@ -66,7 +65,8 @@ Fleet::Fleet(const config::FleetConfig& config, const std::string& service_id,
     throw dds::DdsError("fleet: cannot register the content filter class " +
                         std::string(dds::kFleetFilterClass));
   }
-  const std::vector<std::string> nothing = {dds::BucketSet().ToParameter()};
+  const std::vector<std::string> nothing =
+      dds::FleetFilterParameters(dds::BucketSet(), static_cast<std::uint32_t>(config_.buckets));
   imu_cft_ = participant_->create_contentfilteredtopic(std::string(dds::kImuTopic) + "/fleet", imu,
                                                        dds::kFleetFilterExpression, nothing,
                                                        dds::kFleetFilterClass);
@@ -171,7 +171,8 @@ void Fleet::TakeHeartbeats(std::int64_t now_ns) {
 // The filters first, then the worker: it releases what it no longer serves, and a reading of a
 // bucket just gained is not refused by a stale mask.
 void Fleet::Apply() {
-  const std::vector<std::string> parameter = {membership_.serving().ToParameter()};
+  const std::vector<std::string> parameter = dds::FleetFilterParameters(
+      membership_.serving(), static_cast<std::uint32_t>(config_.buckets));
   for (fdds::ContentFilteredTopic* cft : {imu_cft_, batch_cft_}) {
     if (cft->set_expression_parameters(parameter) != ReturnCode_t::RETCODE_OK) {
       Log(LogLevel::kError, "fleet %s: the filter of %s refused its new buckets",

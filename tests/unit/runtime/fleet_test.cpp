@@ -125,7 +125,7 @@ TEST(FleetFilter, ReadsTheDeviceIdOfASerializedReading) {
 }
 
 TEST(FleetFilter, PassesTheReadingsOfTheBucketsItIsGivenAndTheNewOnesAfterAnUpdate) {
-  dds::FleetFilterFactory factory(kBuckets);
+  dds::FleetFilterFactory factory;
   const std::string a = "h0-1";
   const std::uint32_t bucket_a = dds::DeviceBucket(a, kBuckets);
   std::string b = "h0-2";
@@ -133,9 +133,11 @@ TEST(FleetFilter, PassesTheReadingsOfTheBucketsItIsGivenAndTheNewOnesAfterAnUpda
   dds::BucketSet only_a;
   only_a.Set(bucket_a);
   const std::string parameter = only_a.ToParameter();
-  eprosima::fastdds::dds::LoanableSequence<const char*> params(1);
-  params.length(1);
+  const std::string buckets = std::to_string(kBuckets);
+  eprosima::fastdds::dds::LoanableSequence<const char*> params(2);
+  params.length(2);
   params[0] = parameter.c_str();
+  params[1] = buckets.c_str();
   eprosima::fastdds::dds::IContentFilter* filter = nullptr;
   ASSERT_EQ(factory.create_content_filter(dds::kFleetFilterClass, "imupos::msg::Imu", nullptr,
                                           dds::kFleetFilterExpression, params, filter),
@@ -160,6 +162,11 @@ TEST(FleetFilter, PassesTheReadingsOfTheBucketsItIsGivenAndTheNewOnesAfterAnUpda
   EXPECT_FALSE(filter->evaluate(Serialized(a, false), info, reader));
   EXPECT_TRUE(filter->evaluate(Serialized(b, true), info, reader));
 
+  params[1] = "0";
+  EXPECT_NE(factory.create_content_filter(dds::kFleetFilterClass, "imupos::msg::Imu", nullptr,
+                                          nullptr, params, same),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  params[1] = buckets.c_str();
   params[0] = "not a mask";
   EXPECT_NE(factory.create_content_filter(dds::kFleetFilterClass, "imupos::msg::Imu", nullptr,
                                           nullptr, params, same),

@@ -21,11 +21,14 @@
 namespace imupos::dds {
 
 // The filter class the service registers on its participant. A writer's participant that
-// registers it too (none does yet) filters on the writer's side; any other sends every reading
-// and the reader's side filters.
+// registers it too (imupos-headset's and the bridge's, through ImuSender) filters on the writer's
+// side, so that each member is sent only its share; any other writer sends every reading and the
+// reader's side filters.
 constexpr const char* kFleetFilterClass = "IMUPOS_FLEET_BUCKETS";
-// The expression of the filtered topics (Fast DDS passes an empty expression unfiltered).
-constexpr const char* kFleetFilterExpression = "device_bucket IN %0";
+// The expression of the filtered topics (Fast DDS passes an empty expression unfiltered): %0 the
+// buckets served (BucketSet::ToParameter), %1 the number of buckets, so that a writer's side
+// needs no configuration of its own.
+constexpr const char* kFleetFilterExpression = "bucket(device_id) IN %0 OF %1";
 // The most buckets a fleet may have (fleet.buckets): the parameter is a hex mask of this many bits,
 // 64 characters, within DDS's 255-character parameter bound.
 constexpr std::uint32_t kMaxFleetBuckets = 256;
@@ -73,20 +76,21 @@ std::optional<std::string_view> PayloadDeviceId(const unsigned char* data,
 
 // The filter of one filtered topic: passes a reading whose device's bucket is in its set. The set
 // is replaced by set_expression_parameters (on the service's fleet thread) while Fast DDS's
-// receive threads evaluate: each word is an atomic, so a reading sees the old or the new mask.
+// receive threads (or, on a writer's side, its writing thread) evaluate: each word is an atomic,
+// so a reading sees the old or the new mask.
 // A payload the filter cannot read passes (served twice is better than dropped).
 class FleetFilter : public eprosima::fastdds::dds::IContentFilter {
  public:
-  explicit FleetFilter(std::uint32_t buckets) : buckets_(buckets) {}
+  FleetFilter() = default;
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& sample_info,
                 const GUID_t& reader_guid) const override;
-  void Assign(const BucketSet& owned) noexcept;
+  void Assign(const BucketSet& owned, std::uint32_t buckets) noexcept;
   // Readings evaluated and passed, for the tests and the status.
   std::uint64_t evaluated() const noexcept { return evaluated_.load(std::memory_order_relaxed); }
   std::uint64_t passed() const noexcept { return passed_.load(std::memory_order_relaxed); }
 
  private:
-  const std::uint32_t buckets_;
+  std::atomic<std::uint32_t> buckets_{1};
   std::array<std::atomic<std::uint64_t>, kMaxFleetBuckets / 64> words_{};
   mutable std::atomic<std::uint64_t> evaluated_{0};
   mutable std::atomic<std::uint64_t> passed_{0};
@@ -96,7 +100,6 @@ class FleetFilter : public eprosima::fastdds::dds::IContentFilter {
 // kFleetFilterClass before creating the topics, keep alive as long as the participant.
 class FleetFilterFactory : public eprosima::fastdds::dds::IContentFilterFactory {
  public:
-  explicit FleetFilterFactory(std::uint32_t buckets) : buckets_(buckets) {}
   ReturnCode_t create_content_filter(
       const char* filter_class_name, const char* type_name,
       const eprosima::fastdds::dds::TopicDataType* data_type, const char* filter_expression,
@@ -105,9 +108,9 @@ class FleetFilterFactory : public eprosima::fastdds::dds::IContentFilterFactory 
   ReturnCode_t delete_content_filter(
       const char* filter_class_name,
       eprosima::fastdds::dds::IContentFilter* filter_instance) override;
-
- private:
-  const std::uint32_t buckets_;
 };
+
+// The filter's parameters: the buckets served and their number.
+std::vector<std::string> FleetFilterParameters(const BucketSet& serving, std::uint32_t buckets);
 
 }  // namespace imupos::dds
