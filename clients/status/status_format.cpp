@@ -204,6 +204,11 @@ std::string ToJson(const dds::ServiceStatus& s) {
     j.Field("pass_max_s", t.pass_max_s);
     j.Close();
   }
+  o.Field("fleet_members", s.fleet_members);
+  o.Field("fleet_buckets_owned", s.fleet_buckets_owned);
+  o.Field("fleet_membership_changes", s.fleet_membership_changes);
+  o.Field("fleet_devices_adopted", s.fleet_devices_adopted);
+  o.Field("fleet_devices_handed_off", s.fleet_devices_handed_off);
   o.Raw("devices") << '[';
   for (std::size_t i = 0; i < s.devices.size(); ++i) {
     if (i > 0) out << ',';

@@ -87,7 +87,8 @@ add_library(imupos_dds
   src/shm_clean.cpp
   src/guarded_type.cpp
   src/security.cpp
-  src/interfaces.cpp)
+  src/interfaces.cpp
+  src/fleet.cpp)
 add_library(imupos::dds ALIAS imupos_dds)
 target_include_directories(imupos_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_dds

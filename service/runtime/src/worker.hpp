@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command_queue.hpp"
+#include "fleet.hpp"
 #include "health.hpp"
 #include "imupos/config/config.hpp"
 #include "imupos/dds/status.hpp"
@@ -64,9 +65,11 @@ class Worker {
   // nothing is kept.
   // commands: a client's commands to the devices (imupos/command); nullptr: none.
   // metrics: where each status and the latency counts go (metrics.enabled); nullptr: none.
+  // fleet: the device buckets this member serves (fleet.enabled); nullptr: every device.
   Worker(const config::Config& config, const ServiceOptions& options, SampleQueue* queue,
          const WorkerEntities& entities, StateSaver* saver = nullptr,
-         CommandQueue* commands = nullptr, MetricsExporter* metrics = nullptr);
+         CommandQueue* commands = nullptr, MetricsExporter* metrics = nullptr,
+         const FleetShare* fleet = nullptr);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -165,6 +168,9 @@ class Worker {
   WorkerLatency latency_;    // worker only; copied to metrics_ with each status
   WorkerTiming timing_;      // the status's TimingSplit, one status period at a time
   std::int64_t pop_ns_ = 0;  // when the worker last took readings off the queue
+  const FleetShare* const fleet_;
+  std::uint64_t fleet_version_ = 0;          // of the share last handed off by
+  std::uint64_t fleet_devices_adopted_ = 0;  // created in a bucket a change gave this member
 };
 
 }  // namespace imupos::runtime
