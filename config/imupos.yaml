@@ -190,6 +190,8 @@ stillness:
   # After long rotations the gyro attitude's tilt error can exceed any allowance, and an estimator
   # that never stops again is the worst failure. A smooth move changes its horizontal force (it
   # accelerates, then brakes); a rest seen through a tilt error keeps it constant.
+  # The foot profile uses 0.3 s: a swing's force never stays constant that long, and a standing
+  # pause after running strides (1-1.5 s) must pass before it ends.
   # Unit: s. Range: [0.001, 60].
   steady_force_still_s: 1.0
 

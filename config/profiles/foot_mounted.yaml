@@ -15,7 +15,11 @@
 # Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.05 m horizontally
 # with this profile, against 7 m with the default one; the 12 PyShoe walks (walking, running,
 # crawling, stairs) have a median mean 2-D error of 0.13 m, each aligned within 0.3 s of its
-# start. It was set from physical reasoning and checked on all of those recordings; treat the
+# start. After fast running strides the gyro attitude can carry a tilt (16 degrees measured on
+# PyShoe 11-18-11) far beyond the force gate's budget, and even a standing pause of over a second
+# is refused; the steady-force check believes such a pause once its horizontal force has stayed
+# constant for 0.3 s (the default 1 s, set for hand-held rests, let 1.1-1.3 s pauses pass by):
+# 11-18-11 3.1 -> 1.8 m, every other walk and the x-io loop unchanged but 11-13-10 (+0.009 m). It was set from physical reasoning and checked on all of those recordings; treat the
 # threshold as a starting point for your own shoe and gait.
 stillness:
   window_s: 0.04                     # 40 ms: fits inside a stance phase
@@ -26,6 +30,7 @@ stillness:
   min_still_s: 0.04
   fast_min_still_s: 0.04
   horizontal_accel_limit_m_s2: 1.5
+  steady_force_still_s: 0.3          # a standing pause seen through a running swing's tilt error
 
 attitude:
   rest_compare_s: 0.04               # a stance is shorter than the default half second

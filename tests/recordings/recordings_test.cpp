@@ -177,6 +177,7 @@ TEST(Recordings, XioWalkClosesItsLoopWithTheFootMountedProfile) {
   foot.stillness.min_still_s = 0.04;
   foot.stillness.fast_min_still_s = 0.04;
   foot.stillness.horizontal_accel_limit_m_s2 = 1.5;
+  foot.stillness.steady_force_still_s = 0.3;
   foot.attitude.rest_compare_s = 0.04;
   foot.attitude.relevel_hold_s = 0.04;
   foot.bias.max_spread_ratio = 55;
