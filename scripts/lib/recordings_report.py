@@ -130,6 +130,7 @@ def summary(onsets, incl, foot, loop):
     errs = [foot[w]["imupos"]["err"] for w in walks if "imupos" in foot[w]]
     out["pyshoe_walks"] = len(errs)
     out["pyshoe_median_m"] = median(errs)
+    out["pyshoe_worst_m"] = max(errs) if errs else math.nan
     out["pyshoe_never_aligned"] = sum(1 for e in errs if math.isinf(e))
     late = [w for w in walks if foot[w]["imupos"]["aligned"] > 2.0 or math.isnan(foot[w]["imupos"]["aligned"])]
     out["pyshoe_aligned_after_2s"] = len(late)

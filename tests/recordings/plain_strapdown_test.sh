@@ -48,6 +48,9 @@ check broad_incl_rmse_mean_deg "<=" 1.1 "mean inclination RMSE during motion, me
 # Measured 0.13 m, every walk aligned within 0.3 s and better than the plain strapdown (the foot
 # profile's bootstrap gyro limit lets a rolling stance align a walk that starts walking).
 check pyshoe_median_m "<=" 0.15 "PyShoe median mean 2-D error"
+# Measured 1.85 m (11-18-11, running; 3.14 m before the foot profile's 0.3 s steady force let its
+# standing pauses pass).
+check pyshoe_worst_m "<=" 2.5 "PyShoe worst walk's mean 2-D error"
 check pyshoe_walks_worse_than_plain "<=" 0 "PyShoe walks worse than the plain strapdown"
 check pyshoe_never_aligned "<=" 0 "PyShoe walks never aligned"
 check pyshoe_aligned_after_2s "<=" 0 "PyShoe walks aligned after 2 s"
