@@ -502,12 +502,14 @@ std::vector<Entry> MakeEntries() {
               Between(16, 4194304), "readings",
               "Readings the hand-over queue between the DDS threads and the worker holds; a device "
               "may hold an equal share of it (capacity / (devices with readings queued + 1))."),
-      Integer("service.worker_spin_us", kService, &ServiceConfig::worker_spin_us, Between(0, 10000),
-              "us",
-              "When the hand-over queue is empty the worker keeps polling it this long before it "
-              "sleeps: a reading that comes meanwhile is taken without a thread wake-up (lower "
-              "latency), at the cost of a core busy for up to this long after each pass. 0: it "
-              "sleeps at once."),
+      Integer(
+          "service.worker_spin_us", kService, &ServiceConfig::worker_spin_us, Between(0, 10000),
+          "us",
+          "When the hand-over queue is empty the worker keeps polling it this long before it "
+          "sleeps: a reading that comes meanwhile is taken without a thread wake-up (lower "
+          "latency), at the cost of a core busy for up to this long after each pass. It helps only "
+          "when it covers the gap between readings (1000 at 1 kHz: docs/performance.md); a "
+          "shorter spin runs out and takes CPU from the DDS threads. 0: it sleeps at once."),
       Integer("service.max_devices", kService, &ServiceConfig::max_devices, Between(1, 100000),
               "devices", "Largest number of devices served at once, each with its own estimator."),
       Real("service.device_memory_mb", kService, &ServiceConfig::device_memory_mb,
