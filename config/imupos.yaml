@@ -478,8 +478,9 @@ service:
   # When the hand-over queue is empty the worker keeps polling it this long before it sleeps: a
   # reading that comes meanwhile is taken without a thread wake-up (lower latency), at the cost of
   # a core busy for up to this long after each pass. It helps only when it covers the gap
-  # between readings (1000 at 1 kHz); a shorter spin runs out and takes CPU from the DDS threads.
-  # 0: it sleeps at once. docs/performance.md, "Finding a stall": a spin measured against none.
+  # between readings (1000 at 1 kHz: docs/performance.md); a shorter spin runs out and takes CPU
+  # from the DDS threads. 0: it sleeps at once.
+  # docs/performance.md, "Finding a stall": a spin measured against none.
   # Unit: us. Range: [0, 10000].
   worker_spin_us: 0
 
