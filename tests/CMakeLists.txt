@@ -11,7 +11,8 @@
 #   docker       the image, the compose file and its topology without a Docker engine (label
 #                docker)
 #   fleet        three services in three network namespaces sharing the devices (root and
-#                ip netns; skipped without them; label fleet, docs/scaling.md)
+#                ip netns; skipped without them; label fleet, docs/scaling.md; not in
+#                scripts/test.sh's run: run apart with ctest -L fleet)
 #   fuzz         libFuzzer targets (IMUPOS_FUZZ, clang only; tests/fuzz/run.sh, docs/fuzzing.md):
 #                their seeds and saved regressions replayed (label fuzz)
 # tests/support is shared by the DDS tiers and bench/ (DDS profile, domains, child processes,

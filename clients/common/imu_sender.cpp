@@ -39,10 +39,9 @@ ImuSender::ImuSender(const ImuSenderOptions& options, const std::vector<std::str
                          options.participant_name, SecurityFilesOf(options.dds.security),
                          InterfacesOf(options.dds));
     dds::Participant& p = *participant_;
-    if (p.get()->register_content_filter_factory(dds::kFleetFilterClass, &fleet_filter_) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw dds::DdsError("cannot register the fleet's content filter class");
-    }
+    // The fleet's filter class is not registered here, on purpose: with it Fast DDS 2.9.1 filters
+    // on the writer's side, and readings of a member's new share were lost after membership
+    // changes (docs/scaling.md, "Writer-side filtering"). The members filter on their side.
     const char* profile = batch_ > 0 ? dds::kProfileImuBatchWriter : dds::kProfileImuWriter;
     fdds::Topic* topic = batch_ > 0
                              ? p.MakeTopic(dds::kImuBatchTopic, new msg::ImuBatchPubSubType())

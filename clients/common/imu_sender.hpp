@@ -11,7 +11,6 @@
 
 #include "common/dds_options.hpp"
 #include "imupos/core/types.hpp"
-#include "imupos/dds/fleet.hpp"
 #include "imupos/dds/participant.hpp"
 #include "imupos/idl/imupos.h"
 
@@ -65,9 +64,6 @@ class ImuSender {
   const std::size_t batch_;  // 0: single readings
   const bool wait_when_full_;
   const char* topic_;
-  // Registered on the participant: a service of a fleet (docs/scaling.md) is sent only the
-  // readings of the buckets it serves. Outlives the participant.
-  dds::FleetFilterFactory fleet_filter_;
   std::optional<dds::Participant> participant_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   msg::Imu single_;

@@ -145,8 +145,8 @@ ask() {  # $1 command, $2 the line it answers with, $3 seconds
   fail "no $2 answer to '$1' in $3 s: $(tail -3 "$work/probe.out")"
 }
 ask "settle 60 3" "SETTLE" 65 | tee -a "$work/figures"
-# What each host receives (bytes on its eth0 over 2 s): a member reads only its share when the
-# publishers filter on their side too.
+# What each host receives (bytes on its eth0 over 2 s): every member receives every reading (the
+# headsets do not filter on their side: docs/scaling.md, "Writer-side filtering").
 rx() { ip netns exec "$1" cat /sys/class/net/eth0/statistics/rx_bytes; }
 declare -A rx0
 for m in "${members[@]}"; do rx0[$m]="$(rx "$tag-$m")"; done
