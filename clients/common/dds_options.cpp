@@ -21,12 +21,7 @@ void AddDdsOptions(CLI::App& app, DdsOptions* options) {
                  "traffic over UDP may use (default: the profile's own choice; docs/security.md)")
       ->type_name("ADDRESSES")
       ->check(CLI::Validator(
-          [](std::string& value) {
-            std::vector<std::string> addresses;
-            const std::string broken = cli::ParseInterfaceAddresses(value, &addresses);
-            return broken.empty() ? broken : cli::InterfaceAddressesRule() + ": " + broken;
-          },
-          ""));
+          [](std::string& value) { return cli::InterfaceAddressesProblem(value); }, ""));
   SecurityOptions& security = options->security;
   const std::string group = "DDS Security (docs/security.md; none: an open participant)";
   CLI::Option* dir =

@@ -72,12 +72,7 @@ void DefineOptions(CLI::App& app, Args* args) {
                  "may use (\"\": the profile's own choice), overrides service.dds_interfaces")
       ->type_name("ADDRESSES")
       ->check(CLI::Validator(
-          [](std::string& value) {
-            std::vector<std::string> addresses;
-            const std::string broken = cli::ParseInterfaceAddresses(value, &addresses);
-            return broken.empty() ? broken : cli::InterfaceAddressesRule() + ": " + broken;
-          },
-          ""))
+          [](std::string& value) { return cli::InterfaceAddressesProblem(value); }, ""))
       ->each([args](const std::string&) { args->dds_interfaces_given = true; });
   app.add_option("--service-id", args->service_id, "key of the imupos/status topic")
       ->type_name("NAME")

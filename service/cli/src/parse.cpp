@@ -122,4 +122,10 @@ std::string InterfaceAddressesRule() {
          "broadcast), comma-separated, or empty";
 }
 
+std::string InterfaceAddressesProblem(const std::string& text) {
+  std::vector<std::string> addresses;
+  const std::string broken = ParseInterfaceAddresses(text, &addresses);
+  return broken.empty() ? broken : InterfaceAddressesRule() + ": " + broken;
+}
+
 }  // namespace imupos::cli

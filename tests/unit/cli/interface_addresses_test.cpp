@@ -54,5 +54,12 @@ TEST(InterfaceAddresses, TheRuleSaysWhatIsAsked) {
             std::string::npos);
 }
 
+TEST(InterfaceAddresses, AProblemNamesTheRuleAndTheEntryAndAValidListHasNone) {
+  EXPECT_EQ(InterfaceAddressesProblem("127.0.0.1, 10.0.0.2"), "");
+  EXPECT_EQ(InterfaceAddressesProblem(""), "");
+  EXPECT_EQ(InterfaceAddressesProblem("10.0.0.300"),
+            InterfaceAddressesRule() + ": '10.0.0.300' is not an IPv4 address a.b.c.d");
+}
+
 }  // namespace
 }  // namespace imupos::cli

@@ -33,5 +33,8 @@ std::string DomainIdRule();
 std::string ParseInterfaceAddresses(const std::string& text, std::vector<std::string>* addresses);
 // The rule, for messages and the key table: "IPv4 addresses of this host, comma-separated ...".
 std::string InterfaceAddressesRule();
+// What is wrong with `text` as an interface allow-list, with the rule ("IPv4 addresses ...: 'x'
+// is not ..."); empty when it is a valid list. For the option validators of every program.
+std::string InterfaceAddressesProblem(const std::string& text);
 
 }  // namespace imupos::cli
