@@ -646,6 +646,14 @@ security:
   # Range: a file path, or empty.
   permissions: ""
 
+  # Whether, with security.enabled, a reading on imupos/imu or imupos/imu_batch is refused (and
+  # counted in the status) unless its device_id is the one its writer's partition device/<id>
+  # names: scripts/security.sh grants each device identity its own partition only, so a device
+  # cannot write another's readings. A writer in no device/ partition is not bound (only an
+  # identity granted such a partition can make one).
+  # Range: true | false.
+  bind_device_ids: true
+
 # -------------------------------------------------------------------------------------------------
 # Health: files the service's worker thread keeps up to date, for a container's health check or a
 # supervisor (docker/healthcheck.sh reads them; docs/operations.md). Liveness and readiness are

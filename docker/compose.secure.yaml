@@ -1,6 +1,7 @@
 # The compose demo secured with DDS Security (docs/security.md): an overlay of compose.yaml.
 #
-#   scripts/security.sh --out out/security          # once: CAs, identities, signed documents
+#   scripts/security.sh --out out/security --device-ids headset-0+headset-1   # once: CAs,
+#                                # identities (device-0 writes both demo devices), signed documents
 #   docker-compose -p imupos -f docker/compose.yaml -f docker/compose.secure.yaml up -d   # v1
 #   docker compose -p imupos -f docker/compose.yaml -f docker/compose.secure.yaml up -d    # v2
 #

@@ -5,11 +5,16 @@
 # participant, the governance (discovery, liveliness and every imupos topic encrypted and
 # authenticated) and each participant's permissions (least privilege by role), both signed.
 #
-#   scripts/security.sh [--out DIR] [--devices N] [--clients N] [--days D] [--domains MIN-MAX]
-#                       [--resign] [--revoke NAME]
+#   scripts/security.sh [--out DIR] [--devices N | --device-ids LIST] [--clients N] [--days D]
+#                       [--domains MIN-MAX] [--resign] [--revoke NAME]
 #     --out DIR     where it all goes (default out/security); must not exist yet, except with
 #                   --resign
-#     --devices N   device identities device-0 .. device-(N-1) (default 2)
+#     --devices N   device identities device-0 .. device-(N-1) (default 2), device-I bound to
+#                   device id headset-I (imupos-headset's ids)
+#     --device-ids LIST
+#                   instead: one device identity per comma-separated entry of LIST, device-I
+#                   bound to the ids of the I-th entry, several joined by + (a headset that
+#                   sends more than one device): headset-0+headset-1,foot-left
 #     --clients N   pose-client identities client-0 .. client-(N-1) (default 1)
 #     --days D      validity of the certificates and the permissions (default 365)
 #     --domains R   the DDS domains granted, MIN-MAX (default 0-232: any)
@@ -28,16 +33,21 @@
 #   DIR/governance.xml  DIR/governance.p7s       the governance and its signed form
 #   DIR/NAME/cert.pem DIR/NAME/key.pem           NAME's identity (the key is NAME's secret)
 #   DIR/NAME/permissions.xml DIR/NAME/permissions.p7s
+#   DIR/device-I/device_ids                      the device ids device-I may write, one a line
 #   DIR/ca/                                      the CAs' private keys: keep them off the hosts
 #                                                (never mount DIR/ca into a container)
 # Identities and roles: service (publishes pose, bias, stillness, status, command_reply; reads
-# imu, imu_batch, command), device-I (publishes imu and imu_batch only), client-I (reads pose,
-# bias, stillness and status only), operator (publishes command, reads command_reply), probe
-# (a device and a pose client at once: the benchmarks and tests that are both).
+# imu, imu_batch, command, the inputs in no partition and in device/*), device-I (publishes imu
+# and imu_batch only, and only in partition device/ID of each device id ID bound to it: never in
+# none, so that it cannot write another device's readings; docs/security.md, "Binding a device id
+# to a device identity"), client-I (reads pose, bias, stillness and status only), operator
+# (publishes command, reads command_reply), probe (a device and a pose client at once, in no
+# partition: the benchmarks and tests that are both, for any device id).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$root/out/security"
 devices=2
+device_ids=""
 clients=1
 days=365
 domains="0-232"
@@ -47,6 +57,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="${2:?--out needs a directory}"; shift ;;
     --devices) devices="${2:?--devices needs a number}"; shift ;;
+    --device-ids) device_ids="${2:?--device-ids needs a list}"; shift ;;
     --clients) clients="${2:?--clients needs a number}"; shift ;;
     --days) days="${2:?--days needs a number}"; shift ;;
     --domains) domains="${2:?--domains needs MIN-MAX}"; shift ;;
@@ -59,6 +70,22 @@ while [ $# -gt 0 ]; do
 done
 number() { [[ "$2" =~ ^[0-9]+$ ]] || { echo "security: $1 $2: must be a whole number" >&2; exit 2; }; }
 number --devices "$devices"
+# The device ids bound to each device identity, one entry (ids joined by +) per identity.
+declare -a bound
+if [ -n "$device_ids" ]; then
+  IFS=, read -r -a bound <<< "$device_ids"
+  devices=${#bound[@]}
+  for entry in "${bound[@]}"; do
+    for id in ${entry//+/ }; do
+      # A device id of the IDL (at most 15 characters) that is no partition pattern.
+      [[ "$id" =~ ^[A-Za-z0-9_.:-]{1,15}$ ]] ||
+        { echo "security: --device-ids: $id: a device id is 1-15 of A-Z a-z 0-9 _ . : -" >&2; exit 2; }
+    done
+    [ -n "$entry" ] || { echo "security: --device-ids $device_ids: an empty entry" >&2; exit 2; }
+  done
+else
+  for ((i = 0; i < devices; i++)); do bound+=("headset-$i"); done
+fi
 number --clients "$clients"
 number --days "$days"
 [ "$days" -ge 1 ] || { echo "security: --days must be at least 1" >&2; exit 2; }
@@ -134,10 +161,25 @@ topics() {
   printf '</topics>'
 }
 
+# A criterion: $1 publish | subscribe, $2 its topics, $3 its partitions (space-separated; none:
+# Fast DDS grants the empty partition only, a writer or reader in no partition).
+criterion() {
+  local - parts=""
+  set -f # device/* is a partition pattern, not a file name
+  if [ -n "$3" ]; then
+    parts="<partitions>"
+    for p in $3; do parts+="<partition>$p</partition>"; done
+    parts+="</partitions>"
+  fi
+  # shellcheck disable=SC2086 # the topic list is words
+  printf '<%s>%s%s</%s>' "$1" "$(topics $2)" "$parts" "$1"
+}
+
 # An identity and its permissions: $1 name, $2 the topics it publishes, $3 those it reads
-# (space-separated; "" for none).
+# (space-separated; "" for none), in no partition; or $4, when given, the <publish> and
+# <subscribe> criteria themselves (criterion), $2 and $3 then unused.
 make_identity() {
-  local name="$1" dir="$out/$1" subject publish="" subscribe=""
+  local name="$1" dir="$out/$1" subject publish="" subscribe="" criteria="${4:-}"
   mkdir -p "$dir"
   openssl ecparam -name prime256v1 -genkey -noout -out "$dir/key.pem"
   openssl req -new -sha256 -key "$dir/key.pem" -subj "/O=imupos/CN=$name" -out "$dir/cert.csr"
@@ -148,10 +190,9 @@ make_identity() {
   rm -f "$dir/cert.csr"
   # The subject as Fast DDS compares it: RFC 2253 order.
   subject="$(openssl x509 -in "$dir/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')"
-  # shellcheck disable=SC2086 # the topic lists are words
-  [ -n "$2" ] && publish="<publish>$(topics $2)</publish>"
-  # shellcheck disable=SC2086
-  [ -n "$3" ] && subscribe="<subscribe>$(topics $3)</subscribe>"
+  [ -n "$2" ] && publish="$(criterion publish "$2" "")"
+  [ -n "$3" ] && subscribe="$(criterion subscribe "$3" "")"
+  [ -n "$criteria" ] && publish="$criteria" && subscribe=""
   cat > "$dir/permissions.xml" <<XML
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -181,8 +222,18 @@ XML
 
 inputs="imupos/imu imupos/imu_batch"
 outputs="imupos/pose imupos/bias imupos/stillness imupos/status"
-make_identity service "$outputs imupos/command_reply" "$inputs imupos/command"
-for ((i = 0; i < devices; i++)); do make_identity "device-$i" "$inputs" ""; done
+# The service reads the inputs in every device's partition (the pattern device/*) and in none
+# (the probe, clients in no partition), the commands in none.
+make_identity service "" "" \
+  "$(criterion publish "$outputs imupos/command_reply" "")$(criterion subscribe "$inputs" "device/*")$(criterion subscribe "$inputs imupos/command" "")"
+# Each device its own partitions only (device/ID of each id bound to it), the empty one not.
+for ((i = 0; i < devices; i++)); do
+  partitions=""
+  for id in ${bound[$i]//+/ }; do partitions+=" device/$id"; done
+  make_identity "device-$i" "" "" "$(criterion publish "$inputs" "$partitions")"
+  printf '%s\n' ${bound[$i]//+/ } > "$out/device-$i/device_ids"
+  chmod 644 "$out/device-$i/device_ids"
+done
 for ((i = 0; i < clients; i++)); do make_identity "client-$i" "" "$outputs"; done
 make_identity operator "imupos/command" "imupos/command_reply"
 make_identity probe "$inputs" "$outputs"
@@ -226,3 +277,6 @@ sign "$out/governance.xml" "$out/governance.p7s"
 chmod 644 "$out/governance.xml" "$out/governance.p7s"
 chmod 755 "$out"
 echo "security: $out: CAs, governance, identities service, device-0..$((devices - 1)), client-0..$((clients - 1)), operator, probe (valid $days days; CA keys in $out/ca)"
+for ((i = 0; i < devices; i++)); do
+  echo "security: device-$i writes device ids ${bound[$i]//+/ } (partitions device/<id>; DIR/device-$i/device_ids)"
+done

@@ -108,7 +108,7 @@ std::string RejectedText(const LineCounts& c) {
 
 int RunLines(const Options& options) {
   const std::vector<std::string> ids{options.device_id};
-  ImuSender sender({options.dds, 0, "imupos-bridge", true}, ids);
+  ImuSender sender({options.dds, 0, "imupos-bridge", true, false, std::nullopt}, ids);
   if (const int code = Connect(options, &sender); code != 0) return code;
 
   const bool from_stdin = options.input.empty();
@@ -214,7 +214,7 @@ int RunOsc(const Options& options) {
     return kExitFailed;
   }
   const std::vector<std::string> ids{options.device_id};
-  ImuSender sender({options.dds, 0, "imupos-bridge", true}, ids);
+  ImuSender sender({options.dds, 0, "imupos-bridge", true, false, std::nullopt}, ids);
   if (const int code = Connect(options, &sender); code != 0) return code;
   std::fprintf(stderr, "imupos-bridge: listening for OSC /sensors on UDP %s:%d as device %s\n",
                options.osc_bind.c_str(), socket->port(), options.device_id.c_str());

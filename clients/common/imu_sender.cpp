@@ -7,6 +7,7 @@
 #include "imupos/cli/program.hpp"
 #include "imupos/cli/stop_signal.hpp"
 #include "imupos/dds/convert.hpp"
+#include "imupos/dds/partitions.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
 
 namespace imupos::clients {
@@ -59,7 +60,16 @@ ImuSender::ImuSender(const ImuSenderOptions& options, const std::vector<std::str
       // seconds (measured: 16.5 k readings took 192 s). A short period keeps it moving.
       qos.reliable_writer_qos().times.heartbeatPeriod = kFullHeartbeat;
     }
-    writer_ = p.MakeWriterWithQos(topic, qos, profile);
+    if (!options.device_partitions) {
+      writers_.push_back(p.MakeWriterWithQos(topic, qos, profile));
+    }
+    for (std::size_t d = 0; options.device_partitions && d < ids.size(); ++d) {
+      const std::string partition = options.partition.value_or(dds::DevicePartition(ids[d]));
+      fdds::Publisher* publisher = p.MakePublisher(
+          partition.empty() ? std::vector<std::string>{} : std::vector<std::string>{partition});
+      writers_.push_back(
+          p.MakeWriterWithQos(topic, qos, profile, nullptr, fdds::StatusMask::none(), publisher));
+    }
   } catch (const dds::DdsError& e) {
     throw cli::Failure(kExitDds, std::string("DDS set-up failed: ") + e.what());
   }
@@ -72,9 +82,13 @@ ImuSender::ImuSender(const ImuSenderOptions& options, const std::vector<std::str
 ImuSender::Match ImuSender::WaitForReader(double wait_s) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   while (true) {
-    fdds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
-    if (status.current_count > 0) return Match::kMatched;
+    std::size_t matched = 0;
+    for (fdds::DataWriter* writer : writers_) {
+      fdds::PublicationMatchedStatus status;
+      writer->get_publication_matched_status(status);
+      if (status.current_count > 0) ++matched;
+    }
+    if (matched == writers_.size()) return Match::kMatched;
     if (cli::StopRequested()) return Match::kStopped;
     if (std::chrono::steady_clock::now() >= end) return Match::kTimedOut;
     std::this_thread::sleep_for(kMatchPoll);
@@ -85,33 +99,44 @@ bool ImuSender::Send(std::size_t d, const core::ImuSample& sample, std::uint64_t
   if (batch_ == 0) {
     single_.device_id(ids_[d]);
     dds::ToMsg(sample, seq, &single_.reading());
-    return Write(&single_, 1);
+    return Write(d, &single_, 1);
   }
   auto& readings = batches_[d].readings();
   readings.emplace_back();
   dds::ToMsg(sample, seq, &readings.back());
   if (readings.size() < batch_) return true;
-  const bool ok = Write(&batches_[d], readings.size());
+  const bool ok = Write(d, &batches_[d], readings.size());
   readings.clear();
   return ok;
 }
 
 void ImuSender::Flush() {
-  for (auto& b : batches_) {
-    if (!b.readings().empty()) Write(&b, b.readings().size());
+  for (std::size_t d = 0; d < batches_.size(); ++d) {
+    auto& b = batches_[d];
+    if (!b.readings().empty()) Write(d, &b, b.readings().size());
   }
 }
 
 bool ImuSender::Acknowledged(double wait_s) {
-  return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(wait_s)) ==
-         ReturnCode_t::RETCODE_OK;
+  // The writers one after another, each within what is left of wait_s.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  for (fdds::DataWriter* writer : writers_) {
+    const double left_s =
+        std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    if (writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left_s > 0 ? left_s : 0)) !=
+        ReturnCode_t::RETCODE_OK) {
+      return false;
+    }
+  }
+  return true;
 }
 
-bool ImuSender::Write(void* data, std::size_t readings) {
+bool ImuSender::Write(std::size_t d, void* data, std::size_t readings) {
+  fdds::DataWriter* writer = writers_[writers_.size() == 1 ? 0 : d];
   const auto start = std::chrono::steady_clock::now();
   bool ok = false;
   while (true) {
-    const ReturnCode_t rc = writer_->write(data, fdds::HANDLE_NIL);
+    const ReturnCode_t rc = writer->write(data, fdds::HANDLE_NIL);
     if (rc == ReturnCode_t::RETCODE_OK) {
       ok = true;
       break;

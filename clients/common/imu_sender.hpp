@@ -28,6 +28,13 @@ struct ImuSenderOptions {
   // that many readings of the device are not yet acknowledged by every reader, and is retried
   // until it is written or a stop is requested; nothing written is ever overwritten.
   bool wait_when_full = false;
+  // false: one writer, in no partition (imupos-bridge). true: one writer per device, each from a
+  // publisher in partition device/<its id> (imupos-headset; dds/partitions.hpp): under DDS
+  // Security a device identity may write in its own partition only.
+  bool device_partitions = false;
+  // With device_partitions: every writer in this partition instead ("": none), to show what
+  // access control and the service do with a partition not the device's (tests).
+  std::optional<std::string> partition;
 };
 
 class ImuSender {
@@ -38,8 +45,8 @@ class ImuSender {
   const char* topic() const { return topic_; }
 
   enum class Match { kMatched, kTimedOut, kStopped };
-  // Waits for a reader (readings written before it matched would go nowhere), at most wait_s or
-  // until a stop is requested.
+  // Waits until every writer has a reader (readings written before it matched would go nowhere),
+  // at most wait_s or until a stop is requested.
   Match WaitForReader(double wait_s);
 
   // Reading seq of device d: written at once, or when its device's batch is full. False when
@@ -59,7 +66,7 @@ class ImuSender {
   double wait_s() const { return wait_s_; }
 
  private:
-  bool Write(void* data, std::size_t readings);
+  bool Write(std::size_t d, void* data, std::size_t readings);
 
   const std::vector<std::string>& ids_;
   const std::size_t batch_;  // 0: single readings
@@ -69,7 +76,8 @@ class ImuSender {
   // readings of the buckets it serves. Outlives the participant.
   dds::FleetFilterFactory fleet_filter_;
   std::optional<dds::Participant> participant_;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  // One (no partition), or one per device (device_partitions).
+  std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
   msg::Imu single_;
   std::vector<msg::ImuBatch> batches_;  // one per device
   std::uint64_t samples_ = 0;

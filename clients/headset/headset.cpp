@@ -121,7 +121,12 @@ int Run(const Options& options) {
     std::fprintf(stderr, "imupos-headset: %s: cannot open for writing\n", options.truth.c_str());
     return kExitFailed;
   }
-  ImuSender sender({options.dds, static_cast<std::size_t>(options.batch), "imupos-headset"}, ids);
+  // Each device in its own partition (or all in --partition's).
+  clients::ImuSenderOptions sending{
+      options.dds, static_cast<std::size_t>(options.batch), "imupos-headset", false, true,
+      std::nullopt};
+  if (options.partition_given) sending.partition = options.partition;
+  ImuSender sender(sending, ids);
   std::fprintf(stderr, "imupos-headset: waiting up to %.0f s for a reader of %s on domain %ld\n",
                options.wait_s, sender.topic(), options.dds.domain);
   const ImuSender::Match match = sender.WaitForReader(options.wait_s);

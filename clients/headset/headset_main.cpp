@@ -21,7 +21,8 @@ using imupos::headset::Options;
 constexpr const char* kUsage =
     "usage: imupos-headset [--scenario NAME --sensor bmi|stim300|ideal --seed N [--rate HZ]\n"
     "                       [--truth OUT.csv] | --csv IMU.csv]\n"
-    "                      [--devices N | --device-id ID] [--speed X] [--batch K]\n"
+    "                      [--devices N | --device-id ID] [--partition NAME] [--speed X]\n"
+    "                      [--batch K]\n"
     "                      [--domain ID] [--qos FILE] [--dds-profile NAME] [--wait S]\n"
     "\n"
     "Publishes IMU readings to imupos-service, as a headset would: from the simulator (by\n"
@@ -75,6 +76,12 @@ void AddSendOptions(CLI::App& app, Options* a) {
   imupos::clients::AddDeviceId(app, "--device-id", &a->device_id,
                                "one device with this id (at most 15 characters)")
       ->group("Devices");
+  app.add_option("--partition", a->partition,
+                 "write every device's readings in this DDS partition (\"\": none) instead of "
+                 "device/<its id>: what access control and the service do with a partition not "
+                 "the device's (docs/security.md)")
+      ->type_name("NAME")
+      ->group("Devices");
   const std::string group = "Sending";
   cli::AddDouble(
       app, "--speed", &a->speed, "a number >= 0 (0: as fast as possible)",
@@ -106,6 +113,7 @@ void DefineOptions(CLI::App& app, Options* a) {
   AddSourceOptions(app, a);
   AddSendOptions(app, a);
   app.final_callback([&app, a] {
+    a->partition_given = app.count("--partition") > 0;
     bool sim_given = false;
     for (const char* k : {"--scenario", "--sensor", "--seed", "--rate"}) {
       sim_given = sim_given || app.count(k) > 0;

@@ -19,6 +19,10 @@ struct Options {
   long devices = 1;
   std::string device_id;
   std::string id_prefix = "headset-";  // --devices: ids id_prefix + 0 .. N-1
+  // Each device writes in DDS partition device/<its id> (dds/partitions.hpp); --partition: every
+  // device in this one instead ("": none).
+  std::string partition;
+  bool partition_given = false;
   double speed = 1.0;
   long batch = 0;           // 0: single readings
   clients::DdsOptions dds;  // --domain, --qos, --dds-profile

@@ -100,6 +100,8 @@ std::vector<std::pair<const char*, std::uint64_t>> ServiceRefusals(const dds::Se
           {"ros2_rejected_bad_stamp", s.ros2_rejected_bad_stamp},
           {"ros2_rejected_no_gyro", s.ros2_rejected_no_gyro},
           {"ros2_rejected_no_accel", s.ros2_rejected_no_accel},
+          {"readings_refused_not_partition", s.readings_refused_not_partition},
+          {"readings_refused_unknown_writer", s.readings_refused_unknown_writer},
           {"publish_errors", s.publish_errors},
           {"state_save_errors", s.state_save_errors}};
 }
@@ -181,6 +183,8 @@ std::string ToJson(const dds::ServiceStatus& s) {
   o.Field("ros2_rejected_bad_stamp", s.ros2_rejected_bad_stamp);
   o.Field("ros2_rejected_no_gyro", s.ros2_rejected_no_gyro);
   o.Field("ros2_rejected_no_accel", s.ros2_rejected_no_accel);
+  o.Field("readings_refused_not_partition", s.readings_refused_not_partition);
+  o.Field("readings_refused_unknown_writer", s.readings_refused_unknown_writer);
   o.Raw("timing");
   {
     const dds::TimingSplit& t = s.timing;

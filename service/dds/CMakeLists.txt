@@ -88,7 +88,8 @@ add_library(imupos_dds
   src/guarded_type.cpp
   src/security.cpp
   src/interfaces.cpp
-  src/fleet.cpp)
+  src/fleet.cpp
+  src/partitions.cpp)
 add_library(imupos::dds ALIAS imupos_dds)
 target_include_directories(imupos_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_dds

@@ -20,7 +20,8 @@ add_library(imupos_runtime
   src/service.cpp
   src/state_saver.cpp
   src/state_store.cpp
-  src/worker.cpp)
+  src/worker.cpp
+  src/writer_bindings.cpp)
 add_library(imupos::runtime ALIAS imupos_runtime)
 target_include_directories(imupos_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imupos_runtime

@@ -146,8 +146,10 @@ IMUPOS_DISCOVERY_SERVER="" Run plain
 IMUPOS_DISCOVERY_SERVER=discovery:11811 Run discovery --profile discovery
 
 # The secured demo (docker/compose.secure.yaml over compose.yaml, docs/security.md): keys made
-# here by scripts/security.sh, each container's own identity readable by the image's user.
-"$IMUPOS_SOURCE_DIR/scripts/security.sh" --out "$work/security" --devices 1 --clients 1 \
+# here by scripts/security.sh, each container's own identity readable by the image's user. The
+# one headset container sends two devices: its identity device-0 is bound to both ids.
+"$IMUPOS_SOURCE_DIR/scripts/security.sh" --out "$work/security" \
+  --device-ids headset-0+headset-1 --clients 1 \
   >"$work/security.log" 2>&1 || { cat "$work/security.log"; fail "scripts/security.sh failed"; }
 chown -R 10001:10001 "$work/security/service" "$work/security/device-0" "$work/security/client-0"
 IMUPOS_DISCOVERY_SERVER="" IMUPOS_SECURITY_DIR="$work/security" \

@@ -82,7 +82,10 @@ foreach(name
     AParticipantWithoutAValidIdentityMatchesNothing
     AReadOnlyPoseClientCannotPublishReadings
     ARevokedDeviceMatchesNothingOnceTheOthersHaveTheNewFiles
-    ATamperedPermissionsFileStopsStartupNamingTheFile)
+    ATamperedPermissionsFileStopsStartupNamingTheFile
+    ADeviceIdentityWritingItsOwnIdGetsPosesAndAnotherDevicesIdIsRefusedAndCounted
+    AHeadsetInAPartitionItsIdentityWasNotGrantedGetsNoWriter
+    WithoutSecurityReadingsInADevicesPartitionOrInNoneAreServedAlike)
   add_test(NAME integration.${name}
            COMMAND imupos_integration_tests --gtest_filter=*.${name})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
@@ -120,10 +123,13 @@ target_link_libraries(imupos_partition_permissions_tests PRIVATE imupos_itest_co
 target_compile_definitions(imupos_partition_permissions_tests PRIVATE
   IMUPOS_ITEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
   IMUPOS_SOURCE_DIR="${IMUPOS_SOURCE_DIR}")
-add_test(NAME integration.ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone
-         COMMAND imupos_partition_permissions_tests
-                 --gtest_filter=*.ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone)
-set_tests_properties(integration.ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone
-                     PROPERTIES LABELS integration TIMEOUT 120 RESOURCE_LOCK imupos_integration)
+foreach(name
+    ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone
+    AnInputReaderInNoneAndDeviceStarMatchesWritersInNoneAndInADevicesOwn)
+  add_test(NAME integration.${name}
+           COMMAND imupos_partition_permissions_tests --gtest_filter=*.${name})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
+                       RESOURCE_LOCK imupos_integration)
+endforeach()
 
 imupos_guard_dds_tests()

@@ -65,15 +65,16 @@ class SecurityTest : public ::testing::Test {
   }
 
   // The configuration of a secured service whose permissions are `permissions` (default: the
-  // service's own).
-  std::string WriteServiceConfig(const std::string& permissions = "") {
+  // service's own); secured false: an open one.
+  std::string WriteServiceConfig(const std::string& permissions = "", bool secured = true) {
     const std::string path = dir_ + "/service.yaml";
     const std::string me = keys_ + "/service/";
     std::ofstream(path) << "service:\n  domain_id: " << domain_
                         << "\n  dds_profile: " << TestDdsProfile()
                         << "\n  status_period_s: 0.2\n  stale_after_s: 1.0\n"
                         << "  release_after_s: 3600\n"
-                        << "security:\n  enabled: true\n  identity_ca: " << keys_
+                        << "security:\n  enabled: " << (secured ? "true" : "false")
+                        << "\n  identity_ca: " << keys_
                         << "/identity_ca.pem\n  identity_certificate: " << me
                         << "cert.pem\n  private_key: " << me
                         << "key.pem\n  permissions_ca: " << keys_
@@ -84,15 +85,17 @@ class SecurityTest : public ::testing::Test {
   }
 
   // Starts the secured service and a collector with the pose client's identity, and waits for
-  // the first status to reach the collector (authentication done both ways).
-  void StartSecuredService() {
+  // the first status to reach the collector (authentication done both ways). secured false: an
+  // open service and collector (the keys unused).
+  void StartSecuredService(bool secured = true) {
     service_id_ = "itest-sec-" + std::to_string(getpid());
     service_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{IMUPOS_SERVICE_EXE, "--config", WriteServiceConfig(),
+        std::vector<std::string>{IMUPOS_SERVICE_EXE, "--config", WriteServiceConfig("", secured),
                                  "--service-id", service_id_},
         dir_ + "/service.log");
-    collector_ = std::make_unique<Collector>(domain_, true, service_id_,
-                                             dds::SecurityFilesInDir(keys_, "client-0"));
+    collector_ = std::make_unique<Collector>(
+        domain_, true, service_id_,
+        secured ? dds::SecurityFilesInDir(keys_, "client-0") : dds::SecurityFiles{});
     ASSERT_TRUE(
         WaitUntil([&] { return collector_->HasStatus() || !service_->running(); }, kMatchBound));
     ASSERT_TRUE(service_->running()) << service_->Log();
@@ -112,9 +115,10 @@ class SecurityTest : public ::testing::Test {
   }
 
   // imupos-headset sending the 1 m forward-and-back move of device `device` at 10x real time in
-  // batches of 10, waiting up to wait_s for the service's reader.
+  // batches of 10, waiting up to wait_s for the service's reader; extra: more of its options.
   ChildProcess& StartHeadset(const std::string& device, const std::vector<std::string>& dds,
-                             const std::string& wait_s) {
+                             const std::string& wait_s,
+                             const std::vector<std::string>& extra = {}) {
     std::vector<std::string> argv = {IMUPOS_HEADSET_EXE,
                                      "--scenario",
                                      "forward_back_1m",
@@ -129,6 +133,7 @@ class SecurityTest : public ::testing::Test {
                                      "--ack-wait",
                                      "60"};
     argv.insert(argv.end(), dds.begin(), dds.end());
+    argv.insert(argv.end(), extra.begin(), extra.end());
     return StartClient(argv, "headset-" + device);
   }
 
@@ -231,8 +236,9 @@ TEST_F(SecurityTest, AParticipantWithoutAValidIdentityMatchesNothing) {
 
   // Publishers: an open headset and the stranger's device; neither's writer finds a reader.
   ChildProcess& open_headset = StartHeadset("open-0", DdsArgs(""), "10");
-  ChildProcess& stranger_headset =
-      StartHeadset("stranger-0", DdsArgs("device-0", stranger_keys), "10");
+  // In its identity's own partition: the writer is made, only authentication fails.
+  ChildProcess& stranger_headset = StartHeadset("stranger-0", DdsArgs("device-0", stranger_keys),
+                                                "10", {"--partition", "device/headset-0"});
   EXPECT_EQ(open_headset.Wait(seconds(60)), 1) << open_headset.Log();
   EXPECT_NE(open_headset.Log().find("no reader"), std::string::npos) << open_headset.Log();
   EXPECT_EQ(stranger_headset.Wait(seconds(60)), 1) << stranger_headset.Log();
@@ -346,6 +352,85 @@ TEST_F(SecurityTest, ATamperedPermissionsFileStopsStartupNamingTheFile) {
                               ": must be a readable file when security.enabled is true"),
             std::string::npos)
       << absent.Log();
+}
+
+// The readings of the forward-and-back move StartHeadset sends (17 s at 1 kHz).
+constexpr std::uint64_t kMoveReadings = 17001;
+
+TEST_F(SecurityTest,
+       ADeviceIdentityWritingItsOwnIdGetsPosesAndAnotherDevicesIdIsRefusedAndCounted) {
+  ASSERT_NO_FATAL_FAILURE(StartSecuredService());
+  // device-0 (bound to headset-0 by scripts/security.sh) writing its own id, in its partition.
+  ChildProcess& own = StartHeadset("headset-0", DdsArgs("device-0"), "60");
+  ASSERT_EQ(own.Wait(seconds(120)), 0) << own.Log();
+  ASSERT_TRUE(WaitUntilServed("headset-0"));
+  const msg::DeviceStatus before = collector_->DeviceStatus("headset-0");
+  EXPECT_EQ(before.received() + before.queue_dropped(), kMoveReadings);
+  EXPECT_GT(collector_->PoseCount("headset-0"), 0u);
+  const std::size_t poses = collector_->PoseCount("headset-0");
+
+  // The same identity writing headset-1's id from its own partition (the only one it may write
+  // in): access control lets the writer through, the service refuses every reading.
+  ChildProcess& other =
+      StartHeadset("headset-1", DdsArgs("device-0"), "60", {"--partition", "device/headset-0"});
+  ASSERT_EQ(other.Wait(seconds(120)), 0) << other.Log();
+  ASSERT_TRUE(WaitUntil(
+      [&] { return collector_->LastStatus().readings_refused_not_partition() >= kMoveReadings; },
+      kMatchBound))
+      << collector_->LastStatus().readings_refused_not_partition();
+  const msg::ServiceStatus s = collector_->LastStatus();
+  EXPECT_EQ(s.readings_refused_not_partition(), kMoveReadings);
+  EXPECT_EQ(s.readings_refused_unknown_writer(), 0u);
+  EXPECT_FALSE(StatusHas("headset-1"));
+  EXPECT_EQ(collector_->PoseCount("headset-1"), 0u);
+  EXPECT_EQ(s.devices_created(), 1u);
+  // headset-0's state is what its own readings made it.
+  const msg::DeviceStatus after = collector_->DeviceStatus("headset-0");
+  EXPECT_EQ(after.received(), before.received());
+  EXPECT_EQ(after.accepted(), before.accepted());
+  EXPECT_EQ(after.foreign_readings(), 0u);
+  EXPECT_EQ(collector_->PoseCount("headset-0"), poses);
+  EXPECT_NE(service_->Log().find("device ids bound to their writers' partitions"),
+            std::string::npos);
+}
+
+TEST_F(SecurityTest, AHeadsetInAPartitionItsIdentityWasNotGrantedGetsNoWriter) {
+  ASSERT_NO_FATAL_FAILURE(StartSecuredService());
+  // device-0 writing headset-1 in headset-1's partition, and in no partition: its own
+  // participant's access control refuses the writer (exit 3, DDS set-up failed).
+  ChildProcess& other = StartHeadset("headset-1", DdsArgs("device-0"), "10");
+  ChildProcess& none = StartHeadset("headset-2", DdsArgs("device-0"), "10", {"--partition", ""});
+  for (ChildProcess* p : {&other, &none}) {
+    EXPECT_EQ(p->Wait(seconds(60)), 3) << p->Log();
+    EXPECT_NE(p->Log().find("not granted"), std::string::npos) << p->Log();
+  }
+  // Several statuses later the service has seen nothing of either.
+  const std::uint64_t statuses = collector_->StatusCount();
+  ASSERT_TRUE(WaitUntil([&] { return collector_->StatusCount() >= statuses + 5; }, kMatchBound));
+  EXPECT_FALSE(StatusHas("headset-1"));
+  EXPECT_FALSE(StatusHas("headset-2"));
+  EXPECT_EQ(collector_->LastStatus().devices_created(), 0u);
+  EXPECT_EQ(collector_->LastStatus().readings_refused_not_partition(), 0u);
+}
+
+TEST_F(SecurityTest, WithoutSecurityReadingsInADevicesPartitionOrInNoneAreServedAlike) {
+  ASSERT_NO_FATAL_FAILURE(StartSecuredService(false));
+  // Open headsets: one in its own partition (the default), one in none, one writing headset-2
+  // from headset-0's partition: without DDS Security partitions prove nothing, nothing is bound.
+  ChildProcess& own = StartHeadset("headset-0", DdsArgs(""), "60");
+  ChildProcess& none = StartHeadset("headset-1", DdsArgs(""), "60", {"--partition", ""});
+  ChildProcess& other =
+      StartHeadset("headset-2", DdsArgs(""), "60", {"--partition", "device/headset-0"});
+  for (ChildProcess* p : {&own, &none, &other}) ASSERT_EQ(p->Wait(seconds(120)), 0) << p->Log();
+  for (const char* device : {"headset-0", "headset-1", "headset-2"}) {
+    SCOPED_TRACE(device);
+    ASSERT_TRUE(WaitUntilServed(device));
+    const msg::DeviceStatus d = collector_->DeviceStatus(device);
+    EXPECT_EQ(d.received() + d.queue_dropped(), kMoveReadings);
+    EXPECT_GT(collector_->PoseCount(device), 0u);
+  }
+  EXPECT_EQ(collector_->LastStatus().readings_refused_not_partition(), 0u);
+  EXPECT_EQ(service_->Log().find("device ids bound"), std::string::npos);
 }
 
 }  // namespace

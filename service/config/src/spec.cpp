@@ -634,6 +634,13 @@ std::vector<Entry> MakeEntries() {
       Text("security.permissions", kSecurity, &SecurityConfig::permissions, "a file path, or empty",
            "S/MIME-signed permissions of the service: the topics it may publish and read "
            "(DIR/service/permissions.p7s)."),
+      Bool("security.bind_device_ids", kSecurity, &SecurityConfig::bind_device_ids,
+           "Whether, with security.enabled, a reading on imupos/imu or imupos/imu_batch is "
+           "refused (and counted in the status) unless its device_id is the one its writer's "
+           "partition device/<id> names: scripts/security.sh grants each device identity its own "
+           "partition only, so a device cannot write another's readings. A writer in no "
+           "device/ partition is not bound (only an identity granted such a partition can make "
+           "one)."),
 
       // --- health: liveness and readiness files for a health check (docs/operations.md) ---
       Text("health.heartbeat_file", kHealth, &HealthConfig::heartbeat_file, "a file path, or empty",

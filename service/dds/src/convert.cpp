@@ -345,6 +345,8 @@ void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->ros2_rejected_bad_stamp(status.ros2_rejected_bad_stamp);
   out->ros2_rejected_no_gyro(status.ros2_rejected_no_gyro);
   out->ros2_rejected_no_accel(status.ros2_rejected_no_accel);
+  out->readings_refused_not_partition(status.readings_refused_not_partition);
+  out->readings_refused_unknown_writer(status.readings_refused_unknown_writer);
   ToMsg(status.timing, &out->timing());
   out->fleet_members(status.fleet_members);
   out->fleet_buckets_owned(status.fleet_buckets_owned);
@@ -390,6 +392,8 @@ ServiceStatus FromMsg(const msg::ServiceStatus& status) {
   out.ros2_rejected_bad_stamp = status.ros2_rejected_bad_stamp();
   out.ros2_rejected_no_gyro = status.ros2_rejected_no_gyro();
   out.ros2_rejected_no_accel = status.ros2_rejected_no_accel();
+  out.readings_refused_not_partition = status.readings_refused_not_partition();
+  out.readings_refused_unknown_writer = status.readings_refused_unknown_writer();
   out.timing = FromMsg(status.timing());
   out.fleet_members = status.fleet_members();
   out.fleet_buckets_owned = status.fleet_buckets_owned();

@@ -48,8 +48,8 @@ void ThrowIfAny(const std::vector<std::string>& problems) {
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& dds_profile, const std::string& name,
-                         const SecurityFiles& security,
-                         const std::vector<std::string>& interfaces) {
+                         const SecurityFiles& security, const std::vector<std::string>& interfaces,
+                         fdds::DomainParticipantListener* listener) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // The participant profile of the loaded file, by name: Fast DDS makes a profile marked
   // is_default_profile the default only when it comes from load_profiles() (the environment's
@@ -79,7 +79,9 @@ Participant::Participant(int domain_id, const std::string& dds_profile, const st
     AddSecurityProperties(security, &qos);
     secured_ = true;
   }
-  participant_ = factory->create_participant(domain_id, qos, nullptr, fdds::StatusMask::none());
+  // Discovery is told to the listener whatever the mask; the mask none leaves every data and
+  // status callback to the readers' and writers' own listeners.
+  participant_ = factory->create_participant(domain_id, qos, listener, fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create the DDS participant on domain " + std::to_string(domain_id) +
                    (security.enabled ? " with DDS Security (permissions " + security.permissions +
@@ -139,8 +141,10 @@ fdds::DataWriter* Participant::MakeWriter(fdds::Topic* topic, const std::string&
 fdds::DataWriter* Participant::MakeWriterWithQos(fdds::Topic* topic, const fdds::DataWriterQos& qos,
                                                  const std::string& profile,
                                                  fdds::DataWriterListener* listener,
-                                                 const fdds::StatusMask& mask) {
-  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener, mask);
+                                                 const fdds::StatusMask& mask,
+                                                 fdds::Publisher* publisher) {
+  if (publisher == nullptr) publisher = publisher_;
+  fdds::DataWriter* writer = publisher->create_datawriter(topic, qos, listener, mask);
   if (writer == nullptr) {
     throw DdsError("cannot create the DDS writer of " + topic->get_name() + " with QoS profile " +
                    profile +
@@ -153,9 +157,11 @@ fdds::DataWriter* Participant::MakeWriterWithQos(fdds::Topic* topic, const fdds:
 
 fdds::DataReader* Participant::MakeReader(fdds::TopicDescription* topic, const std::string& profile,
                                           fdds::DataReaderListener* listener,
-                                          const fdds::StatusMask& mask) {
+                                          const fdds::StatusMask& mask,
+                                          fdds::Subscriber* subscriber) {
+  if (subscriber == nullptr) subscriber = subscriber_;
   fdds::DataReader* reader =
-      subscriber_->create_datareader(topic, ReaderQos(profile), listener, mask);
+      subscriber->create_datareader(topic, ReaderQos(profile), listener, mask);
   if (reader == nullptr) {
     throw DdsError("cannot create the DDS reader of " + topic->get_name() + " with QoS profile " +
                    profile +
@@ -164,6 +170,40 @@ fdds::DataReader* Participant::MakeReader(fdds::TopicDescription* topic, const s
                              : " (inconsistent QoS?)"));
   }
   return reader;
+}
+
+namespace {
+
+// "a, b" of the partitions, "" shown as <none>.
+std::string PartitionsText(const std::vector<std::string>& partitions) {
+  std::string text;
+  for (const std::string& p : partitions) {
+    if (!text.empty()) text += ", ";
+    text += p.empty() ? "<none>" : p;
+  }
+  return text;
+}
+
+}  // namespace
+
+fdds::Publisher* Participant::MakePublisher(const std::vector<std::string>& partitions) {
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  for (const std::string& p : partitions) qos.partition().push_back(p.c_str());
+  fdds::Publisher* publisher = participant_->create_publisher(qos);
+  if (publisher == nullptr) {
+    throw DdsError("cannot create a DDS publisher in partitions " + PartitionsText(partitions));
+  }
+  return publisher;
+}
+
+fdds::Subscriber* Participant::MakeSubscriber(const std::vector<std::string>& partitions) {
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  for (const std::string& p : partitions) qos.partition().push_back(p.c_str());
+  fdds::Subscriber* subscriber = participant_->create_subscriber(qos);
+  if (subscriber == nullptr) {
+    throw DdsError("cannot create a DDS subscriber in partitions " + PartitionsText(partitions));
+  }
+  return subscriber;
 }
 
 }  // namespace imupos::dds

@@ -8,6 +8,7 @@
 #include "clock.hpp"
 #include "imupos/dds/convert.hpp"
 #include "imupos/dds/guarded_type.hpp"
+#include "imupos/dds/participant.hpp"
 #include "imupos/dds/ros2_convert.hpp"
 #include "imupos/runtime/log.hpp"
 
@@ -30,7 +31,55 @@ std::int64_t TransitNs(const fdds::SampleInfo& info) {
   return WallNs() - info.source_timestamp.to_ns();
 }
 
+WriterId ToWriterId(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WriterId id{};
+  // The layout of the instance handle of a GUID (SampleInfo::publication_handle).
+  std::memcpy(id.data(), guid.guidPrefix.value, 12);
+  std::memcpy(id.data() + 12, guid.entityId.value, 4);
+  return id;
+}
+
 }  // namespace
+
+bool InputGate::Admit(const WriterId& writer, const DeviceKey& device, std::size_t readings) {
+  if (bindings_ == nullptr) return true;
+  switch (bindings_->Judge(writer, device, &cache_)) {
+    case BindingVerdict::kAccepted:
+      return true;
+    case BindingVerdict::kNotItsPartition:
+      counts_->not_its_partition.fetch_add(readings, std::memory_order_relaxed);
+      return false;
+    case BindingVerdict::kUnknownWriter:
+      counts_->unknown_writer.fetch_add(readings, std::memory_order_relaxed);
+      return false;
+  }
+  return false;
+}
+
+void InputWriterDiscovery::on_publisher_discovery(
+    fdds::DomainParticipant* /*participant*/,
+    eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using Info = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+  const std::string topic = info.info.topicName().to_string();
+  if (topic != dds::kImuTopic && topic != dds::kImuBatchTopic) return;
+  const WriterId writer = ToWriterId(info.info.guid());
+  switch (info.status) {
+    case Info::DISCOVERED_WRITER:
+    case Info::CHANGED_QOS_WRITER: {
+      const std::vector<std::string> partitions = info.info.m_qos.m_partition.names();
+      bindings_->Discovered(writer, partitions);
+      // Rare (a device starting): an operator sees which partitions bind which writer.
+      std::string text;
+      for (const std::string& p : partitions) text += (text.empty() ? "" : ", ") + p;
+      Log(LogLevel::kInfo, "%s: a writer %s in partitions [%s]", topic.c_str(),
+          info.status == Info::DISCOVERED_WRITER ? "discovered" : "changed", text.c_str());
+      break;
+    }
+    case Info::REMOVED_WRITER:
+      bindings_->Removed(writer);
+      break;
+  }
+}
 
 void QueueWriterGone(SampleQueue* queue, const fdds::SubscriptionMatchedStatus& info) noexcept {
   if (info.current_count_change >= 0) return;
@@ -72,6 +121,7 @@ void ImuListener::on_data_available(fdds::DataReader* reader) {
     if (dds::LastDeserializeFailed()) continue;  // malformed: counted by the type, not queued
     entry_.device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
     entry_.writer = ToWriterId(info_.publication_handle);
+    if (!gate_.Admit(entry_.writer, entry_.device, 1)) continue;
     entry_.seq = msg_.reading().seq();
     entry_.sample = dds::ToCore(msg_.reading());
     entry_.received_ns = SteadyNs();
@@ -86,6 +136,7 @@ void ImuBatchListener::on_data_available(fdds::DataReader* reader) {
     if (!info_.valid_data || dds::LastDeserializeFailed()) continue;
     const DeviceKey device = DeviceKey::From({msg_.device_id().c_str(), msg_.device_id().size()});
     const WriterId writer = ToWriterId(info_.publication_handle);
+    if (!gate_.Admit(writer, device, msg_.readings().size())) continue;
     const std::int64_t now_ns = SteadyNs();
     const std::int64_t transit_ns = TransitNs(info_);
     const auto& readings = msg_.readings();

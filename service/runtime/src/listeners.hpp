@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -16,6 +17,7 @@
 #include "imupos/idl/imupos.h"
 #include "imupos/ros2/ros2_msgs.h"
 #include "imupos/runtime/sample_queue.hpp"
+#include "writer_bindings.hpp"
 
 namespace imupos::runtime {
 
@@ -24,10 +26,40 @@ namespace imupos::runtime {
 void QueueWriterGone(SampleQueue* queue,
                      const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) noexcept;
 
+// security.bind_device_ids under DDS Security: whether a reading may go on, by its writer's
+// binding (writer_bindings.hpp); a refused one is counted by reason. Used under its listener's
+// lock. Without bindings (not enforced) every reading goes on.
+class InputGate {
+ public:
+  InputGate() = default;
+  InputGate(const WriterBindings* bindings, BindingCounts* counts)
+      : bindings_(bindings), counts_(counts) {}
+  // readings: how many the message carries (all of one device).
+  bool Admit(const WriterId& writer, const DeviceKey& device, std::size_t readings);
+
+ private:
+  const WriterBindings* bindings_ = nullptr;
+  BindingCounts* counts_ = nullptr;
+  WriterBindings::Cache cache_;
+};
+
+// Tells WriterBindings of every remote writer of imupos/imu and imupos/imu_batch and its
+// partitions as discovery finds, changes or loses it (on a Fast DDS discovery thread, before the
+// writer is matched with the service's readers: its first reading finds it known).
+class InputWriterDiscovery : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit InputWriterDiscovery(WriterBindings* bindings) : bindings_(bindings) {}
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+
+ private:
+  WriterBindings* bindings_;
+};
+
 // Takes single readings off imupos/imu on Fast DDS's threads and queues them. Nothing else.
 class ImuListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit ImuListener(SampleQueue* queue) : queue_(queue) {}
+  explicit ImuListener(SampleQueue* queue, InputGate gate = {}) : queue_(queue), gate_(gate) {}
   // What it takes into (the guarded type counts failures into it).
   const void* message() const noexcept { return &msg_; }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
@@ -38,6 +70,7 @@ class ImuListener : public eprosima::fastdds::dds::DataReaderListener {
  private:
   SampleQueue* queue_;
   std::mutex mutex_;
+  InputGate gate_;
   msg::Imu msg_;
   eprosima::fastdds::dds::SampleInfo info_;
   QueuedSample entry_;
@@ -46,7 +79,9 @@ class ImuListener : public eprosima::fastdds::dds::DataReaderListener {
 // Takes batches off imupos/imu_batch and queues their readings, oldest first.
 class ImuBatchListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit ImuBatchListener(SampleQueue* queue) : queue_(queue) { msg_.readings().reserve(64); }
+  explicit ImuBatchListener(SampleQueue* queue, InputGate gate = {}) : queue_(queue), gate_(gate) {
+    msg_.readings().reserve(64);
+  }
   const void* message() const noexcept { return &msg_; }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
   void on_subscription_matched(
@@ -56,6 +91,7 @@ class ImuBatchListener : public eprosima::fastdds::dds::DataReaderListener {
  private:
   SampleQueue* queue_;
   std::mutex mutex_;
+  InputGate gate_;
   msg::ImuBatch msg_;
   eprosima::fastdds::dds::SampleInfo info_;
   std::array<QueuedSample, 64> entries_;

@@ -99,6 +99,8 @@ class MetricsExporter::Collector : public prometheus::Collectable {
         {"ros2_rejected_bad_stamp", static_cast<double>(s.ros2_rejected_bad_stamp)},
         {"ros2_rejected_no_gyro", static_cast<double>(s.ros2_rejected_no_gyro)},
         {"ros2_rejected_no_accel", static_cast<double>(s.ros2_rejected_no_accel)},
+        {"readings_refused_not_partition", static_cast<double>(s.readings_refused_not_partition)},
+        {"readings_refused_unknown_writer", static_cast<double>(s.readings_refused_unknown_writer)},
     };
     for (const auto& [name, value] : service_counters) {
       out.push_back(One(std::string("imupos_") + name + "_total",

@@ -10,6 +10,7 @@
 #include "fleet.hpp"
 #include "imupos/dds/guarded_type.hpp"
 #include "imupos/dds/participant.hpp"
+#include "imupos/dds/partitions.hpp"
 #include "imupos/dds/ros2_convert.hpp"
 #include "imupos/idl/imuposPubSubTypes.h"
 #include "imupos/ros2/ros2_msgsPubSubTypes.h"
@@ -40,6 +41,11 @@ dds::SecurityFiles SecurityOf(const config::Config& config) {
   return files;
 }
 
+// security.bind_device_ids under DDS Security: readings bound to their writer's partition.
+bool BindsDeviceIds(const config::Config& config) {
+  return config.security.enabled && config.security.bind_device_ids;
+}
+
 }  // namespace
 
 class Service::Impl {
@@ -49,16 +55,23 @@ class Service::Impl {
         service_id_(options.service_id),
         queue_(static_cast<std::size_t>(config.service.queue_capacity),
                static_cast<std::size_t>(config.service.max_devices)),
-        imu_listener_(&queue_),
-        batch_listener_(&queue_),
+        imu_listener_(&queue_, Gate()),
+        batch_listener_(&queue_, Gate()),
         commands_(kCommandQueueCapacity),
         command_listener_(&commands_, &queue_) {
     participant_ = std::make_unique<dds::Participant>(
         config_.service.domain_id, config_.service.dds_profile, "imupos-service",
-        SecurityOf(config_), config::DdsInterfaces(config_.service));
+        SecurityOf(config_), config::DdsInterfaces(config_.service),
+        BindsDeviceIds(config_) ? &writer_discovery_ : nullptr);
     if (config_.security.enabled) {
       Log(LogLevel::kInfo, "DDS Security on: identity %s, permissions %s",
           config_.security.identity_certificate.c_str(), config_.security.permissions.c_str());
+    }
+    if (BindsDeviceIds(config_)) {
+      Log(LogLevel::kInfo,
+          "device ids bound to their writers' partitions (security.bind_device_ids): a reading "
+          "of a writer in partition %s<id> must carry that id",
+          std::string(dds::kDevicePartitionPrefix).c_str());
     }
     if (!config_.service.state_dir.empty()) {
       StateStore store(config_.service.state_dir);
@@ -92,6 +105,11 @@ class Service::Impl {
     // The readers go before their listeners: delete the participant (and with it every entity)
     // first.
     participant_.reset();
+  }
+
+  // The input listeners' gate: the bindings when they are enforced, else none.
+  InputGate Gate() {
+    return BindsDeviceIds(config_) ? InputGate(&bindings_, &binding_counts_) : InputGate();
   }
 
   void Start() {
@@ -172,14 +190,19 @@ class Service::Impl {
       imu_in = fleet_->imu_topic();
       batch_in = fleet_->batch_topic();
     }
-    e.imu = p.MakeReader(imu_in, dds::kProfileImuReader, &imu_listener_, input_mask);
+    // In no partition and in every device's (dds/partitions.hpp): the clients that write in none
+    // and the devices that write in their own.
+    fdds::Subscriber* inputs = p.MakeSubscriber(dds::InputPartitions());
+    e.imu = p.MakeReader(imu_in, dds::kProfileImuReader, &imu_listener_, input_mask, inputs);
     CheckInstanceLimit(e.imu->get_qos().resource_limits().max_instances, dds::kProfileImuReader);
-    e.batch = p.MakeReader(batch_in, dds::kProfileImuBatchReader, &batch_listener_, input_mask);
+    e.batch =
+        p.MakeReader(batch_in, dds::kProfileImuBatchReader, &batch_listener_, input_mask, inputs);
     CheckInstanceLimit(e.batch->get_qos().resource_limits().max_instances,
                        dds::kProfileImuBatchReader);
     p.MakeReader(command, dds::kProfileCommandReader, &command_listener_,
                  fdds::StatusMask::data_available());
     if (config_.ros2.enabled) MakeRos2Entities(&e);
+    if (BindsDeviceIds(config_)) e.binding_counts = &binding_counts_;
     return e;
   }
 
@@ -291,6 +314,12 @@ class Service::Impl {
   const config::Config config_;
   const std::string service_id_;
   SampleQueue queue_;
+  // security.bind_device_ids: the input writers' partitions from discovery, what the listeners
+  // refused by them, and the participant's listener that keeps them (before the listeners and
+  // the participant: they outlive both).
+  WriterBindings bindings_;
+  BindingCounts binding_counts_;
+  InputWriterDiscovery writer_discovery_{&bindings_};
   ImuListener imu_listener_;
   ImuBatchListener batch_listener_;
   // Commands wait here for the worker; a flood beyond this is dropped (counted, logged).

@@ -645,6 +645,11 @@ void Worker::FillInputReaderCounts() {
     status_.ros2_rejected_no_gyro = c.no_gyro.load(std::memory_order_relaxed);
     status_.ros2_rejected_no_accel = c.no_accel.load(std::memory_order_relaxed);
   }
+  if (entities_.binding_counts != nullptr) {
+    const BindingCounts& b = *entities_.binding_counts;
+    status_.readings_refused_not_partition = b.not_its_partition.load(std::memory_order_relaxed);
+    status_.readings_refused_unknown_writer = b.unknown_writer.load(std::memory_order_relaxed);
+  }
 }
 
 // Every device held (at most the IDL bound, sorted by id) and the totals over every device ever

@@ -28,6 +28,7 @@
 #include "listeners.hpp"
 #include "metrics.hpp"
 #include "worker_timing.hpp"
+#include "writer_bindings.hpp"
 
 namespace imupos::runtime {
 
@@ -56,6 +57,8 @@ struct WorkerEntities {
   std::vector<Ros2Output> ros2_outputs;
   std::vector<eprosima::fastdds::dds::DataReader*> ros2_imu;
   const Ros2InputCounts* ros2_counts = nullptr;
+  // security.bind_device_ids under DDS Security: the readings the input listeners refused.
+  const BindingCounts* binding_counts = nullptr;
 };
 
 class Worker {

@@ -261,6 +261,8 @@ ServiceStatus MakeServiceStatus() {
   s.ros2_rejected_bad_stamp = 119;
   s.ros2_rejected_no_gyro = 120;
   s.ros2_rejected_no_accel = 121;
+  s.readings_refused_not_partition = 131;
+  s.readings_refused_unknown_writer = 137;
   s.fleet_members = 3;
   s.fleet_buckets_owned = 22;
   s.fleet_membership_changes = 122;
@@ -307,6 +309,8 @@ TEST(Convert, ServiceStatusRoundTrip) {
   EXPECT_EQ(r.ros2_rejected_bad_stamp, s.ros2_rejected_bad_stamp);
   EXPECT_EQ(r.ros2_rejected_no_gyro, s.ros2_rejected_no_gyro);
   EXPECT_EQ(r.ros2_rejected_no_accel, s.ros2_rejected_no_accel);
+  EXPECT_EQ(r.readings_refused_not_partition, s.readings_refused_not_partition);
+  EXPECT_EQ(r.readings_refused_unknown_writer, s.readings_refused_unknown_writer);
   EXPECT_EQ(r.fleet_members, s.fleet_members);
   EXPECT_EQ(r.fleet_buckets_owned, s.fleet_buckets_owned);
   EXPECT_EQ(r.fleet_membership_changes, s.fleet_membership_changes);

@@ -8,7 +8,8 @@ add_executable(imupos_runtime_unit_tests log_test.cpp
   state_store_test.cpp
   health_test.cpp
   worker_timing_test.cpp
-  fleet_test.cpp)
+  fleet_test.cpp
+  writer_bindings_test.cpp)
 target_link_libraries(imupos_runtime_unit_tests PRIVATE imupos::runtime GTest::gtest
                       GTest::gtest_main imupos::build_flags)
 # The worker's private parts (health files, latency counts) are tested from the runtime's src/.

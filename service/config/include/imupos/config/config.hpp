@@ -85,6 +85,9 @@ struct SecurityConfig {
   std::string permissions_ca;        // PEM: the CA that signs governance and permissions
   std::string governance;            // S/MIME-signed governance document
   std::string permissions;           // S/MIME-signed permissions of the service
+  // With enabled: a reading is refused unless its device_id is one its writer's partitions
+  // device/<id> name (docs/security.md, "Binding a device id to a device identity").
+  bool bind_device_ids = true;
 };
 
 // What an operator's tools watch (docs/operations.md): files the worker itself keeps up to date

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -102,9 +103,12 @@ class Participant {
   // enabled, a file that is missing, unreadable or does not verify is named in the DdsError
   // before Fast DDS is asked. interfaces: the IPv4 addresses of this host its UDP may use
   // (interfaces.hpp; empty: the profile's own choice); an address the host does not have, or a
-  // profile it cannot apply to, is named in the DdsError.
+  // profile it cannot apply to, is named in the DdsError. listener: told of discovery (remote
+  // writers and their partitions) from the participant's creation on, on Fast DDS's threads;
+  // it must outlive the participant.
   Participant(int domain_id, const std::string& dds_profile, const std::string& name,
-              const SecurityFiles& security = {}, const std::vector<std::string>& interfaces = {});
+              const SecurityFiles& security = {}, const std::vector<std::string>& interfaces = {},
+              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -122,16 +126,25 @@ class Participant {
   // policy, everything else stays as the file says. Then MakeWriterWithQos.
   eprosima::fastdds::dds::DataWriterQos WriterQos(const std::string& profile) const;
   eprosima::fastdds::dds::DataReaderQos ReaderQos(const std::string& profile) const;
-  // profile: only named in the error message.
+  // profile: only named in the error message. publisher: one of MakePublisher's (default: the
+  // participant's own, in no partition).
   eprosima::fastdds::dds::DataWriter* MakeWriterWithQos(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
       const std::string& profile, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none());
-  // topic: a Topic or a ContentFilteredTopic.
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none(),
+      eprosima::fastdds::dds::Publisher* publisher = nullptr);
+  // topic: a Topic or a ContentFilteredTopic. subscriber: one of MakeSubscriber's (default: the
+  // participant's own, in no partition).
   eprosima::fastdds::dds::DataReader* MakeReader(
       eprosima::fastdds::dds::TopicDescription* topic, const std::string& profile,
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none(),
+      eprosima::fastdds::dds::Subscriber* subscriber = nullptr);
+
+  // A publisher or subscriber of its own in these DDS partitions (partitions.hpp), deleted with
+  // the participant. Throws DdsError.
+  eprosima::fastdds::dds::Publisher* MakePublisher(const std::vector<std::string>& partitions);
+  eprosima::fastdds::dds::Subscriber* MakeSubscriber(const std::vector<std::string>& partitions);
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
 

@@ -102,6 +102,10 @@ struct ServiceStatus {
   std::uint64_t ros2_rejected_bad_stamp = 0;
   std::uint64_t ros2_rejected_no_gyro = 0;
   std::uint64_t ros2_rejected_no_accel = 0;
+  // security.bind_device_ids: readings refused because their device_id is not one their
+  // writer's partitions device/<id> name, or their writer is unknown to discovery.
+  std::uint64_t readings_refused_not_partition = 0;
+  std::uint64_t readings_refused_unknown_writer = 0;
   TimingSplit timing;                 // the worker's last status period
   std::vector<DeviceStatus> devices;  // every device held, by device_id; at most kMaxStatusDevices
   // fleet.enabled (docs/scaling.md): members counted alive (0 when off), buckets owned, changes
