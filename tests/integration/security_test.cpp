@@ -392,6 +392,7 @@ TEST_F(SecurityTest,
   EXPECT_EQ(collector_->PoseCount("headset-0"), poses);
   EXPECT_NE(service_->Log().find("device ids bound to their writers' partitions"),
             std::string::npos);
+  EXPECT_NE(service_->Log().find("device id binding: "), std::string::npos) << "warned";
 }
 
 TEST_F(SecurityTest, AHeadsetInAPartitionItsIdentityWasNotGrantedGetsNoWriter) {

@@ -649,7 +649,23 @@ void Worker::FillInputReaderCounts() {
     const BindingCounts& b = *entities_.binding_counts;
     status_.readings_refused_not_partition = b.not_its_partition.load(std::memory_order_relaxed);
     status_.readings_refused_unknown_writer = b.unknown_writer.load(std::memory_order_relaxed);
+    LogBindingRefusals();
   }
+}
+
+// An operator sees that a device identity writes ids not its own (or that discovery missed a
+// writer), once per status period in which it happened.
+void Worker::LogBindingRefusals() {
+  const std::uint64_t refused =
+      status_.readings_refused_not_partition + status_.readings_refused_unknown_writer;
+  if (refused == binding_refusals_logged_) return;
+  Log(LogLevel::kWarn,
+      "device id binding: %llu readings refused since the last status (in all: %llu whose "
+      "device_id their writer's partitions device/<id> do not name, %llu of unknown writers)",
+      static_cast<unsigned long long>(refused - binding_refusals_logged_),
+      static_cast<unsigned long long>(status_.readings_refused_not_partition),
+      static_cast<unsigned long long>(status_.readings_refused_unknown_writer));
+  binding_refusals_logged_ = refused;
 }
 
 // Every device held (at most the IDL bound, sorted by id) and the totals over every device ever

@@ -125,6 +125,7 @@ class Worker {
   void PublishStatus(std::int64_t now_ns);
   void FillServiceCounts(std::int64_t now_ns);
   void FillInputReaderCounts();
+  void LogBindingRefusals();
   void FillDevices(std::int64_t now_ns);
   dds::DeviceStatus DeviceStatusOf(const DeviceKey& key, const Slot& slot,
                                    const DeviceTracker& tracker, std::int64_t now_ns) const;
@@ -166,6 +167,9 @@ class Worker {
   dds::ServiceStatus status_;
   msg::ServiceStatus status_msg_;
   std::vector<eprosima::fastdds::dds::DataReader*> input_readers_;  // reused per status
+  // The binding refusals (readings_refused_*) the log has told of: a warning per status period
+  // in which they grew, never one per reading.
+  std::uint64_t binding_refusals_logged_ = 0;
   HealthFiles health_;  // health.heartbeat_file, health.ready_file
   MetricsExporter* const metrics_;
   WorkerLatency latency_;    // worker only; copied to metrics_ with each status
