@@ -231,7 +231,7 @@ for ((i = 0; i < devices; i++)); do
   partitions=""
   for id in ${bound[$i]//+/ }; do partitions+=" device/$id"; done
   make_identity "device-$i" "" "" "$(criterion publish "$inputs" "$partitions")"
-  printf '%s\n' ${bound[$i]//+/ } > "$out/device-$i/device_ids"
+  tr + '\n' <<< "${bound[$i]}" > "$out/device-$i/device_ids"
   chmod 644 "$out/device-$i/device_ids"
 done
 for ((i = 0; i < clients; i++)); do make_identity "client-$i" "" "$outputs"; done
