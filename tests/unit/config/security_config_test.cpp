@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "config_test_support.hpp"
 #include "imupos/config/config.hpp"
@@ -44,6 +45,20 @@ TEST_F(SecurityConfigLoad, IsOffByDefaultAndThenNeedsNoFile) {
       LoadString("security:\n  enabled: false\n  permissions: /no/such/file.p7s\n");
   ASSERT_TRUE(loaded.ok) << DescribeErrors(loaded);
   EXPECT_EQ(loaded.config.security.permissions, "/no/such/file.p7s");
+}
+
+TEST_F(SecurityConfigLoad, DeviceIdsAreBoundByDefaultAndTheBindingCanBeTurnedOff) {
+  EXPECT_TRUE(Config{}.security.bind_device_ids);
+  const LoadResult on = LoadString(Yaml());
+  ASSERT_TRUE(on.ok) << DescribeErrors(on);
+  EXPECT_TRUE(on.config.security.bind_device_ids);
+  const LoadResult off = LoadString(Yaml() + "  bind_device_ids: false\n");
+  ASSERT_TRUE(off.ok) << DescribeErrors(off);
+  EXPECT_FALSE(off.config.security.bind_device_ids);
+  const LoadResult bad = LoadString(Yaml() + "  bind_device_ids: sometimes\n");
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(bad.errors, std::vector<std::string>{
+                            "security.bind_device_ids = sometimes: must be true or false"});
 }
 
 TEST_F(SecurityConfigLoad, EnabledWithReadableFilesLoadsAndRoundTrips) {
