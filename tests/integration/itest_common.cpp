@@ -451,4 +451,20 @@ std::uint64_t Collector::StatusCount() const {
   return impl_->status_count;
 }
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string StatusValue(const std::string& tsv, const std::string& name) {
+  std::istringstream lines(tsv);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.compare(0, name.size() + 1, name + "\t") == 0) return line.substr(name.size() + 1);
+  }
+  return "";
+}
+
 }  // namespace imupos::itest

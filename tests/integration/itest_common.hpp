@@ -139,4 +139,11 @@ class Collector {
   std::unique_ptr<Impl> impl_;
 };
 
+// --- Files ---
+
+// The whole file; empty when it cannot be read.
+std::string ReadFile(const std::string& path);
+// The value of `name<TAB>value` in a TSV such as imupos-listen's --status file; "" when absent.
+std::string StatusValue(const std::string& tsv, const std::string& name);
+
 }  // namespace imupos::itest

@@ -35,23 +35,6 @@ constexpr const char* kAllowed = "10.231.3.1";  // on imupos-n0: the one address
 constexpr const char* kOther = "10.231.3.2";    // on imupos-n1: one it must leave alone
 constexpr const char* kDiscoveryGroup = "239.255.0.1";  // Fast DDS's SPDP multicast group
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// The value of `name<TAB>value` in imupos-listen's --status file; "" when absent.
-std::string StatusValue(const std::string& tsv, const std::string& name) {
-  std::istringstream lines(tsv);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.compare(0, name.size() + 1, name + "\t") == 0) return line.substr(name.size() + 1);
-  }
-  return "";
-}
-
 // "10.231.3.1:7410" for each socket.
 std::string Describe(const std::vector<testing::UdpSocket>& sockets) {
   std::string text;

@@ -34,13 +34,6 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // A participant (secured, or open with default files) with a topic imupos/imu; writers and
 // readers in given partitions.
 class Device {

@@ -172,23 +172,6 @@ class SecurityTest : public ::testing::Test {
   std::vector<std::unique_ptr<ChildProcess>> clients_;
 };
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// The value of `name<TAB>value` in imupos-listen's --status file; "" when absent.
-std::string StatusValue(const std::string& tsv, const std::string& name) {
-  std::istringstream lines(tsv);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.compare(0, name.size() + 1, name + "\t") == 0) return line.substr(name.size() + 1);
-  }
-  return "";
-}
-
 TEST_F(SecurityTest, SecuredServiceHeadsetAndListenerExchangePoses) {
   ASSERT_NO_FATAL_FAILURE(StartSecuredService());
   const std::string status = dir_ + "/listen.tsv";
