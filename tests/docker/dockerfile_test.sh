@@ -62,7 +62,8 @@ echo "configure: '$image_configure' in scripts/build.sh (the image) and scripts/
 grep -q 'scripts/test.sh' "$root/.ci/run" || fail ".ci/run does not run scripts/test.sh"
 full_ctest="$(grep -E '^ctest --test-dir build ' "$root/scripts/test.sh" || true)"
 [ -n "$full_ctest" ] || fail "scripts/test.sh has no full ctest run over build/"
-if grep -q -E -- ' -L| -LE| -R| -E ' <<<"$full_ctest"; then
+# The one filter allowed leaves out the fleet tier (label fleet, run apart: docs/scaling.md).
+if grep -q -E -- ' -L| -LE| -R| -E ' <<<"${full_ctest/ -LE fleet/}"; then
   fail "scripts/test.sh's full ctest run filters tests ($full_ctest): docker.build_in_image may not run in CI"
 fi
 grep -q 'imupos_docker_test(build_in_image build_in_image_test.sh' "$root/tests/docker/CMakeLists.txt" \
