@@ -36,10 +36,10 @@ std::string ParticipantProfileName(const std::string& dds_profile) {
 
 namespace {
 
-// Throws DdsError listing problems, when there are any.
-void ThrowIfAny(const std::vector<std::string>& problems) {
+// Throws DdsError listing problems under heading ("DDS Security"), when there are any.
+void ThrowIfAny(const char* heading, const std::vector<std::string>& problems) {
   if (problems.empty()) return;
-  std::string message = "DDS Security:";
+  std::string message = std::string(heading) + ":";
   for (const std::string& problem : problems)
     message += (problems.size() > 1 ? "\n  " : " ") + problem;
   throw DdsError(message);
@@ -63,19 +63,13 @@ Participant::Participant(int domain_id, const std::string& dds_profile, const st
   }
   qos.name(name);
   if (!interfaces.empty()) {
-    const std::vector<std::string> problems =
-        CheckInterfaceAllowList(interfaces, dds_profile, qos, HostIpv4Addresses());
-    if (!problems.empty()) {
-      std::string message = "DDS interfaces:";
-      for (const std::string& problem : problems)
-        message += (problems.size() > 1 ? "\n  " : " ") + problem;
-      throw DdsError(message);
-    }
+    ThrowIfAny("DDS interfaces",
+               CheckInterfaceAllowList(interfaces, dds_profile, qos, HostIpv4Addresses()));
     ApplyInterfaceAllowList(interfaces, &qos);
   }
   if (security.enabled) {
-    ThrowIfAny(CheckSecurityFiles(security));
-    ThrowIfAny(VerifySecurityFiles(security));
+    ThrowIfAny("DDS Security", CheckSecurityFiles(security));
+    ThrowIfAny("DDS Security", VerifySecurityFiles(security));
     AddSecurityProperties(security, &qos);
     secured_ = true;
   }

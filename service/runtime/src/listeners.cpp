@@ -31,12 +31,9 @@ std::int64_t TransitNs(const fdds::SampleInfo& info) {
   return WallNs() - info.source_timestamp.to_ns();
 }
 
+// A discovered writer's GUID as the handle its samples carry (SampleInfo::publication_handle).
 WriterId ToWriterId(const eprosima::fastrtps::rtps::GUID_t& guid) {
-  WriterId id{};
-  // The layout of the instance handle of a GUID (SampleInfo::publication_handle).
-  std::memcpy(id.data(), guid.guidPrefix.value, 12);
-  std::memcpy(id.data() + 12, guid.entityId.value, 4);
-  return id;
+  return ToWriterId(fdds::InstanceHandle_t(guid));
 }
 
 }  // namespace
