@@ -349,8 +349,11 @@ attitude:
 # between rests; at each rest the velocity is set to zero.
 integration:
   # At a stop, where the true velocity is zero, remove the position error implied by the velocity
-  # error, assuming it grew linearly over the motion.
-  # This is causal: it happens at the moment the stop is detected.
+  # error, assuming it grew linearly from the motion's restart to the moment the stop is detected.
+  # This is causal: it happens at the moment the stop is detected. Where in the stillness test's
+  # lag the motion ended is not known (its window still holds a hand's last deceleration or a
+  # foot's heel strike), so the ramp spans it: holding the error constant there removed too much
+  # (PyShoe median 0.132 -> 0.091 m, docs/accuracy.md).
   # Range: true | false.
   dedrift_at_stop: true
 

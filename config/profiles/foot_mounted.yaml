@@ -12,9 +12,9 @@
 # protect hand moves (a smooth move's middle is not a stop) are relaxed because a foot's swing
 # is never smooth enough to pass the statistic.
 #
-# Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.05 m horizontally
+# Measured (docs/accuracy.md): the x-io short walk closes its loop to about 0.035 m horizontally
 # with this profile, against 7 m with the default one; the 12 PyShoe walks (walking, running,
-# crawling, stairs) have a median mean 2-D error of 0.13 m, each aligned within 0.3 s of its
+# crawling, stairs) have a median mean 2-D error of 0.091 m, each aligned within 0.3 s of its
 # start. After fast running strides the gyro attitude can carry a tilt (16 degrees measured on
 # PyShoe 11-18-11) far beyond the force gate's budget, and even a standing pause of over a second
 # is refused; the steady-force check believes such a pause once its horizontal force has stayed

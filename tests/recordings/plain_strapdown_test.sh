@@ -45,14 +45,15 @@ check broad_pooled_ratio_5s ">=" 1.7 "BROAD pooled, 5 s"
 # Measured 2 (16 at 3 and 5 s, 30 at 3 s; 25 at 1 s no longer); the rule is none.
 check "broad_trials_worse_than_1.5x" "<=" 2 "trials worse than 1.5x the plain strapdown from 1 s"
 check broad_incl_rmse_mean_deg "<=" 1.1 "mean inclination RMSE during motion, measured 0.96 deg"
-# Measured 0.13 m, every walk aligned within 0.3 s and better than the plain strapdown (the foot
-# profile's bootstrap gyro limit lets a rolling stance align a walk that starts walking).
-check pyshoe_median_m "<=" 0.15 "PyShoe median mean 2-D error"
-# Measured 1.85 m (11-18-11, running; 3.14 m before the foot profile's 0.3 s steady force let its
-# standing pauses pass).
+# Measured 0.091 m (0.13 m before the de-drift's ramp spanned the stop's detection lag), every
+# walk aligned within 0.3 s and better than the plain strapdown (the foot profile's bootstrap gyro
+# limit lets a rolling stance align a walk that starts walking).
+check pyshoe_median_m "<=" 0.1 "PyShoe median mean 2-D error"
+# Measured 1.66 m (11-18-11, running; 1.85 m before the de-drift's ramp, 3.14 m before the foot
+# profile's 0.3 s steady force let its standing pauses pass).
 check pyshoe_worst_m "<=" 2.5 "PyShoe worst walk's mean 2-D error"
 check pyshoe_walks_worse_than_plain "<=" 0 "PyShoe walks worse than the plain strapdown"
 check pyshoe_never_aligned "<=" 0 "PyShoe walks never aligned"
 check pyshoe_aligned_after_2s "<=" 0 "PyShoe walks aligned after 2 s"
-check xio_short_walk_loop_horizontal_m "<=" 0.06 "x-io loop, horizontal, measured 0.049 m"
+check xio_short_walk_loop_horizontal_m "<=" 0.05 "x-io loop, horizontal, measured 0.035 m"
 exit "$failed"

@@ -428,7 +428,8 @@ std::vector<Entry> MakeEntries() {
       // --- integration ---
       Bool("integration.dedrift_at_stop", kIntegration, &IntegrationConfig::dedrift_at_stop,
            "At a stop, where the true velocity is zero, remove the position error implied by the "
-           "velocity error, assuming it grew linearly over the motion."),
+           "velocity error, assuming it grew linearly from the motion's restart to the moment "
+           "the stop is detected."),
       Real("integration.onset_margin_s", kIntegration, &IntegrationConfig::onset_margin_s,
            Between(0.0, 1.0), "s",
            "At motion start, the integration restarts this long before the stillness test's own "

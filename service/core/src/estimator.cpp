@@ -424,10 +424,11 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
   // The motion ended about one detector lag before the test first said rest.
   const std::int64_t stop_ns =
       std::max(times_.motion_start_ns, times_.rest_claimed_since_ns - lag_ns_);
-  const double motion_s = NsToS(stop_ns - times_.motion_start_ns);
   if (config_.integration.dedrift_at_stop) {
+    // The velocity error grew from the last zero-velocity update: the motion's restart, or a
+    // turn in place since.
     strapdown_.RemovePositionError(
-        VelocityDriftPositionError(strapdown_.velocity(), motion_s, NsToS(t_ns - stop_ns)));
+        VelocityDriftPositionError(strapdown_.velocity(), NsToS(t_ns - times_.last_zupt_ns)));
   }
   // The tilt the motion left is measured once the rest's mean is good (CompareRest). It grew
   // since the attitude was last levelled: a rest too short to re-level (a pause, a false stop)
