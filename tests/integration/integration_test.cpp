@@ -830,12 +830,28 @@ TEST_F(ServiceTest, OneDevicesBurstIsDroppedOnThatDeviceAlone) {
   ChildProcess& b = StartPublisher({burst}, {"--pace", "0", "--batch", "64"});
   ASSERT_EQ(b.Wait(seconds(60)), 0) << b.Log();
   const auto readings = BuildStream(burst);
+  const std::uint64_t total = readings.size();
+  // Every reading is processed or counted missing on this device (seq_missing: the queue's drops
+  // and whatever DDS lost before the service, the end of the burst included: the queue hands its
+  // last drops over with the newest one's sequence number). The burster's writer keeps its last
+  // 32 batches (a device never waits for a slow service), so on a loaded machine it overwrites
+  // batches not yet acknowledged, and those never reach the service at all. Only a lost first
+  // batch cannot be counted: nothing before it tells where the sequence starts.
+  constexpr std::uint64_t kBatch = 64;
+  const auto accounted = [&] {
+    const msg::DeviceStatus d = collector().DeviceStatus("burst");
+    return d.received() + d.seq_missing();
+  };
   ASSERT_TRUE(WaitUntil(
+      [&] { return collector().DeviceStatus("burst").stale() && accounted() + kBatch >= total; },
+      seconds(30)))
+      <<
       [&] {
         const msg::DeviceStatus d = collector().DeviceStatus("burst");
-        return d.received() + d.queue_dropped() >= readings.size();
-      },
-      seconds(30)));
+        return "burst of " + std::to_string(total) + ": received " + std::to_string(d.received()) +
+               ", dropped by the queue " + std::to_string(d.queue_dropped()) + ", missing " +
+               std::to_string(d.seq_missing());
+      }();
   ASSERT_EQ(c.Wait(seconds(60)), 0) << c.Log();
   for (const auto& spec : calm) {
     const auto calm_readings = BuildStream(spec);
@@ -847,15 +863,16 @@ TEST_F(ServiceTest, OneDevicesBurstIsDroppedOnThatDeviceAlone) {
     EXPECT_EQ(d.queue_dropped(), 0u) << spec.device_id;
   }
   const msg::DeviceStatus d = collector().DeviceStatus("burst");
-  // Reliable and acknowledged: whatever did not reach the estimator was dropped by the queue,
-  // counted on this device, the end of the burst included (no later reading reveals it as a gap).
-  EXPECT_EQ(d.received() + d.queue_dropped(), readings.size()) << "every reading accounted for";
-  EXPECT_GE(d.queue_dropped(), d.seq_missing());
+  EXPECT_LE(accounted(), total) << "no reading counted twice";
+  EXPECT_GE(accounted() + kBatch, total) << "every reading accounted for, but a first batch";
+  EXPECT_GE(d.seq_missing(), d.queue_dropped()) << "every drop of the queue is a reading missing";
   const msg::ServiceStatus status = collector().LastStatus();
   EXPECT_EQ(status.samples_queue_overflow(), d.queue_dropped()) << "every drop on the burster";
   std::cout << "burst: " << d.received() << " received, " << d.queue_dropped()
             << " dropped by the queue (" << status.samples_queue_share_dropped()
-            << " for its share), calm devices untouched\n";
+            << " for its share), " << d.seq_missing() - d.queue_dropped()
+            << " lost before the service, " << total - accounted()
+            << " of a first batch unseen; calm devices untouched\n";
   StopServiceAndCheckClean();
 }
 

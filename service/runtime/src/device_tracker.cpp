@@ -64,6 +64,18 @@ void DeviceTracker::Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcep
   }
 }
 
+std::uint64_t DeviceTracker::OnQueueDropsThrough(const WriterId& writer, std::uint64_t seq,
+                                                 std::uint32_t count) noexcept {
+  OnQueueDrops(count);
+  if (!have_writer_ || !(writer == writer_) || !have_seq_) return 0;
+  const std::uint64_t ahead = seq - last_seq_;  // modulo 2^64, as in Sequence
+  if (ahead == 0 || ahead >= (std::uint64_t{1} << 63)) return 0;
+  ++counters_.seq_gaps;
+  counters_.seq_missing += ahead;
+  last_seq_ = seq;
+  return ahead;
+}
+
 void DeviceTracker::OnAccepted(std::int64_t t_ns) noexcept {
   have_accepted_ = true;
   last_accepted_t_ns_ = t_ns;

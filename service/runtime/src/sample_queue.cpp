@@ -32,6 +32,8 @@ bool SampleQueue::Admit(QueuedSample& entry) noexcept {
         pending_.push_back(entry.bucket);
       }
       bucket.pending_device = entry.device;
+      bucket.pending_writer = entry.writer;
+      bucket.pending_seq = entry.seq;
       if (bucket.pending_drops < std::numeric_limits<std::uint32_t>::max()) ++bucket.pending_drops;
     }
     return false;
@@ -105,6 +107,8 @@ std::size_t SampleQueue::PopUntil(std::vector<QueuedSample>* out,
     QueuedSample& entry = (*out)[k++];
     entry = QueuedSample{};
     entry.device = bucket.pending_device;
+    entry.writer = bucket.pending_writer;
+    entry.seq = bucket.pending_seq;
     entry.drops_only = true;
     entry.dropped_before = bucket.pending_drops;
     bucket.pending_drops = 0;

@@ -194,8 +194,13 @@ void Worker::Process(const QueuedSample& entry) {
     return;
   }
   if (entry.drops_only) {  // the queue's drops of a device that sent nothing since
-    if (DeviceTracker* tracker = registry_.Find(entry.device)) {
-      tracker->OnQueueDrops(entry.dropped_before);
+    std::size_t slot = 0;
+    DeviceTracker* tracker = registry_.Find(entry.device);
+    if (tracker != nullptr && registry_.FindSlot(entry.device, &slot)) {
+      // The estimator is told now: the next reading's sequence number follows the drops'.
+      const std::uint64_t missing =
+          tracker->OnQueueDropsThrough(entry.writer, entry.seq, entry.dropped_before);
+      if (missing > 0) slots_[slot]->estimator.NoteLostReadings(missing);
     }
     return;
   }

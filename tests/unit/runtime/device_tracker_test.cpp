@@ -70,6 +70,24 @@ TEST(DeviceTracker, GapsCountEventsAndTheReadingsTheySkipped) {
   EXPECT_EQ(tracker.counters().seq_missing, 8u);
 }
 
+TEST(DeviceTracker, DropsAtTheEndOfABurstCountWhatDdsLostBeforeThemAsMissing) {
+  // 0-9 processed; DDS lost 10-19 (the writer's history overwrote them); the queue dropped
+  // 20-29 and no later reading came: handed over with the newest dropped, 29, all 20 count.
+  DeviceTracker tracker;
+  Feed(&tracker, Writer(1), 0, 9, 0);
+  EXPECT_EQ(tracker.OnQueueDropsThrough(Writer(1), 29, 10), 20u);
+  EXPECT_EQ(tracker.counters().queue_dropped, 10u);
+  EXPECT_EQ(tracker.counters().seq_missing, 20u);
+  EXPECT_EQ(tracker.counters().seq_gaps, 1u);
+  // The sequence moved on: the next reading is no gap.
+  EXPECT_EQ(tracker.OnReading(Writer(1), 30, 200 * kMs, 200 * kMs).missing, 0u);
+  // Another writer's drops, or drops behind the sequence, move nothing but the drop count.
+  EXPECT_EQ(tracker.OnQueueDropsThrough(Writer(2), 90, 5), 0u);
+  EXPECT_EQ(tracker.OnQueueDropsThrough(Writer(1), 25, 1), 0u);
+  EXPECT_EQ(tracker.counters().seq_missing, 20u);
+  EXPECT_EQ(tracker.counters().queue_dropped, 16u);
+}
+
 TEST(DeviceTracker, RepeatsAndLateReadingsAreOutOfOrderAndMoveNothing) {
   DeviceTracker tracker;
   Feed(&tracker, Writer(1), 0, 10, 0);

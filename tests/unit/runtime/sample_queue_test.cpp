@@ -186,6 +186,7 @@ TEST(SampleQueue, OneDevicesBurstIsDroppedOnThatDeviceWhileTheOthersGetIn) {
   EXPECT_TRUE(out[50].drops_only);
   EXPECT_EQ(out[50].device.view(), "burst");
   EXPECT_EQ(out[50].dropped_before, 10u);
+  EXPECT_EQ(out[50].seq, 159u) << "the newest reading dropped, so that its sequence moves on";
 }
 
 TEST(SampleQueue, AWriterGoneMarkerPassesWithoutAShare) {

@@ -47,6 +47,12 @@ class DeviceTracker {
   bool MarkStaleIfSilent(std::int64_t now_ns, std::int64_t stale_after_ns) noexcept;
   // Readings of the device the service's queue dropped before the one just seen.
   void OnQueueDrops(std::uint32_t count) noexcept { counters_.queue_dropped += count; }
+  // Readings the queue dropped with no later reading queued (the end of a burst), the newest of
+  // them seq from writer. When that writer owns the device, its sequence moves on to seq: what is
+  // missing up to it, seq included, is counted (the drops and whatever DDS lost before them,
+  // which no later reading may reveal). Returns how many readings that is (0: nothing known).
+  std::uint64_t OnQueueDropsThrough(const WriterId& writer, std::uint64_t seq,
+                                    std::uint32_t count) noexcept;
   // The writer left DDS: when it owns the device, the next writer takes over at once.
   void WriterGone(const WriterId& writer) noexcept {
     if (have_writer_ && writer == writer_) owner_gone_ = true;

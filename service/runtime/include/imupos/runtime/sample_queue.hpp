@@ -38,7 +38,8 @@ struct QueuedSample {
   // taken over by another writer at once.
   bool writer_gone = false;
   // Set by the queue: this device's readings it dropped since the last one it queued. With
-  // drops_only the entry carries no reading, only these drops (the device sent nothing since).
+  // drops_only the entry carries no reading, only these drops (the device sent nothing since),
+  // and writer and seq are those of the newest reading dropped.
   std::uint32_t dropped_before = 0;
   bool drops_only = false;
   std::uint32_t bucket = 0;  // the queue's fair-share bucket of the device
@@ -80,6 +81,8 @@ class SampleQueue {
     std::uint32_t queued = 0;         // readings of its devices in the ring
     std::uint32_t pending_drops = 0;  // dropped for pending_device, not yet handed over
     DeviceKey pending_device;
+    WriterId pending_writer{};  // the newest of them: its writer and sequence number
+    std::uint64_t pending_seq = 0;
   };
   // Under mutex_: whether this entry is queued (false: dropped and counted).
   bool Admit(QueuedSample& entry) noexcept;
