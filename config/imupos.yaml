@@ -307,9 +307,11 @@ attitude:
   # During motion, time constant of the accelerometer low-pass in a gyro-stabilised frame that the
   # published tilt follows (0: off; position never uses it).
   # Aiding the tilt with the accelerometer during motion would leak the acceleration of the motion
-  # into the tilt, which is why position never uses this low-pass.
+  # into the tilt, which is why position never uses this low-pass. Chosen on the ten BROAD trials
+  # (half A, confirmed on half B, no trial worse): inclination RMSE during motion 0.96 deg with 5 s,
+  # 0.91 with 4 s; 3 s and below start to lose on the slow translations (0.71 -> 0.74 deg).
   # Unit: s. Range: [0, 3600].
-  tilt_lowpass_time_constant_s: 5.0
+  tilt_lowpass_time_constant_s: 4.0
 
   # During motion, the published tilt may move away from the gyro attitude as fast as the gyro's
   # tilt can drift: the standard error of its bias plus this fraction of the angular rate

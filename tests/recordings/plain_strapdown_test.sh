@@ -44,7 +44,7 @@ check broad_pooled_ratio_3s ">=" 1.65 "BROAD pooled, 3 s"
 check broad_pooled_ratio_5s ">=" 1.7 "BROAD pooled, 5 s"
 # Measured 2 (16 at 3 and 5 s, 30 at 3 s; 25 at 1 s no longer); the rule is none.
 check "broad_trials_worse_than_1.5x" "<=" 2 "trials worse than 1.5x the plain strapdown from 1 s"
-check broad_incl_rmse_mean_deg "<=" 1.1 "mean inclination RMSE during motion, measured 0.96 deg"
+check broad_incl_rmse_mean_deg "<=" 1.0 "mean inclination RMSE during motion, measured 0.91 deg"
 # Measured 0.091 m (0.13 m before the de-drift's ramp spanned the stop's detection lag), every
 # walk aligned within 0.3 s and better than the plain strapdown (the foot profile's bootstrap gyro
 # limit lets a rolling stance align a walk that starts walking).

@@ -137,7 +137,7 @@ struct AttitudeConfig {
   double relevel_max_time_constant_s = 10.0;
   // During motion the published tilt follows a low-pass of the accelerometer in a
   // gyro-stabilised frame with this time constant (0 switches it off). Position never uses it.
-  double tilt_lowpass_time_constant_s = 5.0;
+  double tilt_lowpass_time_constant_s = 4.0;
   // The published tilt may move away from the gyro attitude no faster than the gyro's tilt can be
   // drifting: the standard error of its bias estimate, plus this fraction of the angular rate
   // (the rate error of scale factor and axis misalignment; 0.5 %: the low end of consumer MEMS),
