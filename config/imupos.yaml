@@ -368,6 +368,16 @@ integration:
   # Unit: s. Range: [0, 1].
   onset_margin_s: 0.025
 
+  # At a stop, a height within this of the previous stop's is taken for the same level floor and
+  # the position put at that height (0: off).
+  # For a foot-mounted IMU (config/profiles/foot_mounted.yaml): its stances on a level floor are at
+  # one height, and the height error each stride's integration leaves (1-3 cm a stride on the x-io
+  # walk, of either sign) adds up over a walk. A stair's riser (0.1-0.2 m) is above any sensible
+  # value and kept; a ramp rising less than this in one stride is flattened. Off by default: a
+  # hand-held or head-worn device is set down at any height.
+  # Unit: m. Range: [0, 1].
+  level_floor_step_m: 0.0
+
 # -------------------------------------------------------------------------------------------------
 # Uncertainty: the pose's covariance (position, velocity and attitude variances per nav axis on the
 # pose topic) grows from the noise measured at the first rest, the gyro bias's standard error,

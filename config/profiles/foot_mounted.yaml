@@ -21,6 +21,11 @@
 # constant for 0.3 s (the default 1 s, set for hand-held rests, let 1.1-1.3 s pauses pass by):
 # 11-18-11 3.1 -> 1.8 m, every other walk and the x-io loop unchanged but 11-13-10 (+0.009 m). It was set from physical reasoning and checked on all of those recordings; treat the
 # threshold as a starting point for your own shoe and gait.
+# Heights: each stride's integration leaves 1-3 cm of height error (x-io: all of them upward,
+# 0.26 m over the loop); a stance within 0.08 m of the one before is put on its level floor
+# (integration.level_floor_step_m), and a stair's riser is kept. The x-io loop then closes to
+# 0.035 m in 3-D (x-io's own non-causal result: 0.082 m), and on the PyShoe walks the mean height
+# error falls from a median of 0.25 m to 0.04 m (9 of 12 walks better, three worse by 7-32 mm).
 stillness:
   window_s: 0.04                     # 40 ms: fits inside a stance phase
   threshold: 3000                    # stance-level motion, in units of the first-rest noise
@@ -35,6 +40,9 @@ stillness:
 attitude:
   rest_compare_s: 0.04               # a stance is shorter than the default half second
   relevel_hold_s: 0.04               # one stillness window of the stance, not the default 0.15 s
+
+integration:
+  level_floor_step_m: 0.08           # below a stair riser (0.1-0.2 m), above a stride's height error
 
 bias:
   max_spread_ratio: 55               # sqrt(3000): a stance's spread, on the threshold's own scale

@@ -273,6 +273,7 @@ std::string Diff(const msg::Stillness& a, const msg::Stillness& b) {
   d.D("time_in_state_s", a.time_in_state_s(), b.time_in_state_s());
   d.Eq("transitions", a.transitions(), b.transitions());
   d.Eq("implausible_tilt_drifts", a.implausible_tilt_drifts(), b.implausible_tilt_drifts());
+  d.Eq("level_floor_stops", a.level_floor_stops(), b.level_floor_stops());
   d.Eq("threshold_raised", a.threshold_raised(), b.threshold_raised());
   return d.str();
 }

@@ -56,4 +56,6 @@ check pyshoe_walks_worse_than_plain "<=" 0 "PyShoe walks worse than the plain st
 check pyshoe_never_aligned "<=" 0 "PyShoe walks never aligned"
 check pyshoe_aligned_after_2s "<=" 0 "PyShoe walks aligned after 2 s"
 check xio_short_walk_loop_horizontal_m "<=" 0.05 "x-io loop, horizontal, measured 0.035 m"
+# 0.264 m before the foot profile put stances on their level floor (integration.level_floor_step_m).
+check xio_short_walk_loop_m "<=" 0.05 "x-io loop, 3-D (the recording's own metric), measured 0.035 m"
 exit "$failed"

@@ -434,6 +434,10 @@ std::vector<Entry> MakeEntries() {
            Between(0.0, 1.0), "s",
            "At motion start, the integration restarts this long before the stillness test's own "
            "lag (window_s, or two step_s for the paper detector)."),
+      Real("integration.level_floor_step_m", kIntegration, &IntegrationConfig::level_floor_step_m,
+           Between(0.0, 1.0), "m",
+           "At a stop, a height within this of the previous stop's is taken for the same level "
+           "floor and the position put at that height (0: off)."),
 
       // --- uncertainty: what the pose's covariance grows with beside the measured noise ---
       Real("uncertainty.horizontal_accel_bias_m_s2", kUncertainty,

@@ -176,6 +176,11 @@ class StateMachine {
   // This motion's estimated speed has exceeded stillness.turning_max_speed_m_s: it translates,
   // and no turn in place is taken for a zero-velocity update until the next rest.
   bool translated_ = false;
+  // The height of the last stop (or the alignment), for integration.level_floor_step_m.
+  bool have_floor_ = false;
+  double floor_z_m_ = 0.0;
+  // At a stop: a height within level_floor_step_m of the last stop's is put at it.
+  void KeepLevelFloor() noexcept;
 };
 
 void StateMachine::Reset() noexcept {
@@ -189,6 +194,7 @@ void StateMachine::Reset() noexcept {
   pose_ = PoseEstimate{};
   still_info_ = StillnessInfo{};
   ever_aligned_ = false;
+  have_floor_ = false;
   calibration_pending_ = false;
   window_mean_sigma_rad_s_ = 0.0;
   restored_window_mean_sigma_rad_s_ = 0.0;
@@ -377,6 +383,8 @@ void StateMachine::Align(const RestStats& st, std::int64_t t_ns) noexcept {
   covariance_.Align(first, noise.accel_m_s2, noise.gyro_rad_s, noise.gravity_m_s2, st.count,
                     estimates_.gyro_bias_sigma_rad_s(), strapdown_.attitude());
   levelling_.Levelled(t_ns);
+  floor_z_m_ = strapdown_.position().z();
+  have_floor_ = true;
   EnterRest(t_ns, st.first_t_ns, true);
   result_.aligned_now = true;
 }
@@ -430,6 +438,7 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
     strapdown_.RemovePositionError(
         VelocityDriftPositionError(strapdown_.velocity(), NsToS(t_ns - times_.last_zupt_ns)));
   }
+  KeepLevelFloor();
   // The tilt the motion left is measured once the rest's mean is good (CompareRest). It grew
   // since the attitude was last levelled: a rest too short to re-level (a pause, a false stop)
   // stopped the velocity but not the tilt drift.
@@ -438,6 +447,21 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
   EnterRest(t_ns, t_ns, false);
   ++still_info_.transitions;
   result_.state_changed = true;
+}
+
+void StateMachine::KeepLevelFloor() noexcept {
+  const double step_m = config_.integration.level_floor_step_m;
+  if (step_m > 0.0 && have_floor_) {
+    // Less than a stair's riser from the last stop: the same floor, and the difference what the
+    // motion's integration left in height.
+    const double dz_m = strapdown_.position().z() - floor_z_m_;
+    if (std::abs(dz_m) < step_m) {
+      strapdown_.RemovePositionError(Eigen::Vector3d(0.0, 0.0, dz_m));
+      ++still_info_.level_floor_stops;
+    }
+  }
+  floor_z_m_ = strapdown_.position().z();
+  have_floor_ = true;
 }
 
 void StateMachine::CompareRest(std::int64_t t_ns) noexcept {

@@ -200,6 +200,7 @@ void ToMsg(const core::StillnessInfo& stillness, std::uint64_t source_seq, std::
   out->time_in_state_s(stillness.time_in_state_s);
   out->transitions(stillness.transitions);
   out->implausible_tilt_drifts(stillness.implausible_tilt_drifts);
+  out->level_floor_stops(stillness.level_floor_stops);
   out->threshold_raised(stillness.threshold_raised);
 }
 
@@ -212,6 +213,7 @@ core::StillnessInfo ToCore(const msg::Stillness& stillness) {
   out.time_in_state_s = stillness.time_in_state_s();
   out.transitions = stillness.transitions();
   out.implausible_tilt_drifts = stillness.implausible_tilt_drifts();
+  out.level_floor_stops = stillness.level_floor_stops();
   out.threshold_raised = stillness.threshold_raised();
   return out;
 }

@@ -531,6 +531,37 @@ TEST(Estimator, DedriftAtStopRemovesTheErrorOfALinearVelocityDrift) {
   EXPECT_LT(err_on, 0.3 * err_off);
 }
 
+TEST(Estimator, AStopOnTheSameLevelFloorKeepsItsHeightAndAStairStepIsKept) {
+  // A 1 m move on a level floor with a vertical bias during the motion: it ends a few cm off in
+  // height, put back on the floor with integration.level_floor_step_m. A move that rises 0.17 m
+  // (a stair's riser) keeps its rise.
+  auto level = test::RestMoveRest(400, 4, 2.5, 4, Eigen::Vector3d(1, 0, 0), test::MemsNoise(8));
+  for (auto& s : level) {
+    const double t = NsToS(s.t_ns);
+    if (t > 4.0 && t < 6.5) s.accel_m_s2.z() += 0.02;
+  }
+  EstimatorConfig on, off;
+  on.integration.level_floor_step_m = 0.08;
+  DeviceEstimator e_on(on), e_off(off);
+  const Trace r_on = Replay(e_on, level), r_off = Replay(e_off, level);
+  ASSERT_TRUE(r_on.poses.back().still);
+  EXPECT_GT(std::fabs(r_off.poses.back().p_nav_m.z()), 0.003) << "the bias left a height error";
+  EXPECT_LT(std::fabs(r_on.poses.back().p_nav_m.z()), 1e-9) << "put back at the floor's height";
+  EXPECT_NEAR(r_on.poses.back().p_nav_m.x(), r_off.poses.back().p_nav_m.x(), 1e-12);
+  EXPECT_EQ(r_on.still.back().level_floor_stops, 1u);
+  EXPECT_EQ(r_off.still.back().level_floor_stops, 0u);
+
+  // A step up takes about a second (a slower one would show the stillness test a pause).
+  const auto stair =
+      test::RestMoveRest(400, 4, 1.0, 4, Eigen::Vector3d(0.3, 0, 0.17), test::MemsNoise(9));
+  DeviceEstimator e_stair(on);
+  const Trace r_stair = Replay(e_stair, stair);
+  ASSERT_TRUE(r_stair.poses.back().still);
+  EXPECT_NEAR(r_stair.poses.back().p_nav_m.z(), 0.17, 0.02) << "a riser is not a floor's error";
+  EXPECT_EQ(r_stair.still.back().level_floor_stops, 0u);
+  EXPECT_EQ(r_stair.still.back().transitions, 2u) << "one motion, one stop";
+}
+
 TEST(Estimator, PaperDetectorIsSelectableAndWorksOnAQuietSensor) {
   EstimatorConfig c;
   c.stillness.detector = DetectorKind::kPaper;

@@ -156,6 +156,7 @@ TEST(Convert, StillnessRoundTrip) {
     s.time_in_state_s = 0.125;
     s.transitions = 17;
     s.implausible_tilt_drifts = 3;
+    s.level_floor_stops = 11;
     s.threshold_raised = true;
     msg::Stillness m;
     ToMsg(s, 5, 123, &m);
@@ -167,6 +168,7 @@ TEST(Convert, StillnessRoundTrip) {
     EXPECT_TRUE(Same(r.time_in_state_s, s.time_in_state_s));
     EXPECT_EQ(r.transitions, s.transitions);
     EXPECT_EQ(r.implausible_tilt_drifts, s.implausible_tilt_drifts);
+    EXPECT_EQ(r.level_floor_stops, s.level_floor_stops);
     EXPECT_EQ(r.threshold_raised, s.threshold_raised);
   }
 }

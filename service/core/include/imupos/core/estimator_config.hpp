@@ -154,9 +154,12 @@ struct AttitudeConfig {
 };
 
 struct IntegrationConfig {
-  // At a stop the velocity error is known (true v = 0); assuming it grew linearly over the
-  // motion, remove the position error it implies at that moment.
+  // At a stop the velocity error is known (true v = 0); assuming it grew linearly from the
+  // motion's restart to the stop's detection, remove the position error it implies then.
   bool dedrift_at_stop = true;
+  // At a stop, a height within this of the previous stop's is the same level floor: put at that
+  // height (0: off; the foot profile's stances).
+  double level_floor_step_m = 0.0;
   // At motion start the integration restarts this long before the stillness test's own lag: a
   // smooth start moves the device before the window test can see it.
   double onset_margin_s = 0.025;

@@ -61,6 +61,9 @@ struct StillnessInfo {
   std::uint64_t transitions = 0;  // number of still<->moving changes since start
   // Stops whose tilt the gyro cannot have drifted: the learned motion tilt drift was dropped.
   std::uint64_t implausible_tilt_drifts = 0;
+  // Stops put at the height of the one before, on the same level floor
+  // (integration.level_floor_step_m).
+  std::uint64_t level_floor_stops = 0;
   // Samples of a motion that were a turn in place before it translated, each a zero-velocity
   // update (stillness.zero_velocity_while_turning; since Reset). Not on the DDS topic yet.
   std::uint64_t turning_zero_velocity_updates = 0;
