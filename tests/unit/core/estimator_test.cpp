@@ -513,14 +513,20 @@ TEST(Estimator, AGapForgetsTheMotionAndRealignsAtTheNextRest) {
   EXPECT_TRUE(e.pose().valid);
 }
 
-TEST(Estimator, DedriftAtStopRemovesTheErrorOfALinearVelocityDrift) {
-  // A bias that appears only during the motion makes the velocity error grow linearly: the
-  // stop-time correction then removes the position error it caused.
+// A 1 m move along x in 2.5 s after a 4 s rest, with an accelerometer bias only while it moves.
+std::vector<ImuSample> MoveWithBiasWhileMoving(const Eigen::Vector3d& bias_m_s2) {
   auto samples = test::RestMoveRest(400, 4, 2.5, 4, Eigen::Vector3d(1, 0, 0), test::MemsNoise(8));
   for (auto& s : samples) {
     const double t = NsToS(s.t_ns);
-    if (t > 4.0 && t < 6.5) s.accel_m_s2.y() += 0.03;
+    if (t > 4.0 && t < 6.5) s.accel_m_s2 += bias_m_s2;
   }
+  return samples;
+}
+
+TEST(Estimator, DedriftAtStopRemovesTheErrorOfALinearVelocityDrift) {
+  // A bias that appears only during the motion makes the velocity error grow linearly: the
+  // stop-time correction then removes the position error it caused.
+  const auto samples = MoveWithBiasWhileMoving(Eigen::Vector3d(0, 0.03, 0));
   EstimatorConfig on, off;
   off.integration.dedrift_at_stop = false;
   DeviceEstimator e_on(on), e_off(off);
@@ -535,11 +541,7 @@ TEST(Estimator, AStopOnTheSameLevelFloorKeepsItsHeightAndAStairStepIsKept) {
   // A 1 m move on a level floor with a vertical bias during the motion: it ends a few cm off in
   // height, put back on the floor with integration.level_floor_step_m. A move that rises 0.17 m
   // (a stair's riser) keeps its rise.
-  auto level = test::RestMoveRest(400, 4, 2.5, 4, Eigen::Vector3d(1, 0, 0), test::MemsNoise(8));
-  for (auto& s : level) {
-    const double t = NsToS(s.t_ns);
-    if (t > 4.0 && t < 6.5) s.accel_m_s2.z() += 0.02;
-  }
+  const auto level = MoveWithBiasWhileMoving(Eigen::Vector3d(0, 0, 0.02));
   EstimatorConfig on, off;
   on.integration.level_floor_step_m = 0.08;
   DeviceEstimator e_on(on), e_off(off);
