@@ -49,8 +49,18 @@ add_dependencies(imupos_integration_tests imupos-service imupos-itest-pub imupos
                  imupos-latency imupos-command imupos-headset imupos-listen
                  imupos_alloc_probe)
 
+# One ctest test per gtest test NAME of the integration binary EXE, run alone (they share the
+# machine's DDS ports and shared memory): imupos_integration_tests_of(EXE NAME...).
+function(imupos_integration_tests_of exe)
+  foreach(name ${ARGN})
+    add_test(NAME integration.${name} COMMAND ${exe} --gtest_filter=*.${name})
+    set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
+                         RESOURCE_LOCK imupos_integration)
+  endforeach()
+endfunction()
+
 # One CTest test per case, so each reports (and times out) on its own.
-foreach(name
+imupos_integration_tests_of(imupos_integration_tests
     SingleDeviceMatchesOfflineReplay
     TwentyDevicesEstimatedIndependently
     LateJoinerGetsCurrentBiasAndStillness
@@ -86,11 +96,6 @@ foreach(name
     ADeviceIdentityWritingItsOwnIdGetsPosesAndAnotherDevicesIdIsRefusedAndCounted
     AHeadsetInAPartitionItsIdentityWasNotGrantedGetsNoWriter
     WithoutSecurityReadingsInADevicesPartitionOrInNoneAreServedAlike)
-  add_test(NAME integration.${name}
-           COMMAND imupos_integration_tests --gtest_filter=*.${name})
-  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
-                       RESOURCE_LOCK imupos_integration)
-endforeach()
 
 # Network exposure (docs/security.md): the service and clients restricted to one address with
 # --dds-interfaces, each test in a network namespace it makes itself (skips without root). A
@@ -104,16 +109,11 @@ target_compile_definitions(imupos_network_exposure_tests PRIVATE
   IMUPOS_LISTEN_EXE="$<TARGET_FILE:imupos-listen>"
   IMUPOS_ITEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
 add_dependencies(imupos_network_exposure_tests imupos-service imupos-headset imupos-listen)
-foreach(name
+imupos_integration_tests_of(imupos_network_exposure_tests
     RestrictedToOneAddressNothingBindsAnotherAndPosesFlowOverSharedMemory
     RestrictedToOneAddressNothingBindsAnotherAndPosesFlowOverUdp
     WithoutAListTheNetworkProfileBindsEveryInterface
     AnAddressThisHostDoesNotHaveStopsEveryProgramNamingIt)
-  add_test(NAME integration.${name}
-           COMMAND imupos_network_exposure_tests --gtest_filter=*.${name})
-  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
-                       RESOURCE_LOCK imupos_integration)
-endforeach()
 
 # What Fast DDS's access control enforces about partitions (docs/security.md): secured writers
 # made in this process against permissions scripts/security.sh made and signed at run time.
@@ -123,13 +123,8 @@ target_link_libraries(imupos_partition_permissions_tests PRIVATE imupos_itest_co
 target_compile_definitions(imupos_partition_permissions_tests PRIVATE
   IMUPOS_ITEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
   IMUPOS_SOURCE_DIR="${IMUPOS_SOURCE_DIR}")
-foreach(name
+imupos_integration_tests_of(imupos_partition_permissions_tests
     ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNone
     AnInputReaderInNoneAndDeviceStarMatchesWritersInNoneAndInADevicesOwn)
-  add_test(NAME integration.${name}
-           COMMAND imupos_partition_permissions_tests --gtest_filter=*.${name})
-  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 120
-                       RESOURCE_LOCK imupos_integration)
-endforeach()
 
 imupos_guard_dds_tests()

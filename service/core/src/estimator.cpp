@@ -176,8 +176,8 @@ class StateMachine {
   // This motion's estimated speed has exceeded stillness.turning_max_speed_m_s: it translates,
   // and no turn in place is taken for a zero-velocity update until the next rest.
   bool translated_ = false;
-  // The height of the last stop (or the alignment), for integration.level_floor_step_m.
-  bool have_floor_ = false;
+  // The height of the last stop or the alignment (a stop always follows one), for
+  // integration.level_floor_step_m.
   double floor_z_m_ = 0.0;
   // At a stop: a height within level_floor_step_m of the last stop's is put at it.
   void KeepLevelFloor() noexcept;
@@ -194,7 +194,6 @@ void StateMachine::Reset() noexcept {
   pose_ = PoseEstimate{};
   still_info_ = StillnessInfo{};
   ever_aligned_ = false;
-  have_floor_ = false;
   calibration_pending_ = false;
   window_mean_sigma_rad_s_ = 0.0;
   restored_window_mean_sigma_rad_s_ = 0.0;
@@ -384,7 +383,6 @@ void StateMachine::Align(const RestStats& st, std::int64_t t_ns) noexcept {
                     estimates_.gyro_bias_sigma_rad_s(), strapdown_.attitude());
   levelling_.Levelled(t_ns);
   floor_z_m_ = strapdown_.position().z();
-  have_floor_ = true;
   EnterRest(t_ns, st.first_t_ns, true);
   result_.aligned_now = true;
 }
@@ -451,7 +449,7 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
 
 void StateMachine::KeepLevelFloor() noexcept {
   const double step_m = config_.integration.level_floor_step_m;
-  if (step_m > 0.0 && have_floor_) {
+  if (step_m > 0.0) {
     // Less than a stair's riser from the last stop: the same floor, and the difference what the
     // motion's integration left in height.
     const double dz_m = strapdown_.position().z() - floor_z_m_;
@@ -461,7 +459,6 @@ void StateMachine::KeepLevelFloor() noexcept {
     }
   }
   floor_z_m_ = strapdown_.position().z();
-  have_floor_ = true;
 }
 
 void StateMachine::CompareRest(std::int64_t t_ns) noexcept {

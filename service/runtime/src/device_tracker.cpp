@@ -42,12 +42,17 @@ void DeviceTracker::TakeOver(std::int64_t t_ns, ArrivalVerdict* verdict) noexcep
   }
 }
 
-void DeviceTracker::Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcept {
+std::uint64_t DeviceTracker::Ahead(std::uint64_t seq) const noexcept {
   // Sequence numbers compared modulo 2^64 (serial-number arithmetic): a step forward by less
   // than 2^63 is ahead, so a counter that wraps from 2^64 - 1 to 0 goes on without a false gap
   // or every later reading counted out of order.
   const std::uint64_t ahead = seq - last_seq_;
-  const bool forward = !have_seq_ || (ahead != 0 && ahead < (std::uint64_t{1} << 63));
+  return ahead < (std::uint64_t{1} << 63) ? ahead : 0;
+}
+
+void DeviceTracker::Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcept {
+  const std::uint64_t ahead = Ahead(seq);
+  const bool forward = !have_seq_ || ahead != 0;
   if (have_seq_) {
     if (forward && ahead > 1) {
       ++counters_.seq_gaps;
@@ -68,8 +73,8 @@ std::uint64_t DeviceTracker::OnQueueDropsThrough(const WriterId& writer, std::ui
                                                  std::uint32_t count) noexcept {
   OnQueueDrops(count);
   if (!have_writer_ || !(writer == writer_) || !have_seq_) return 0;
-  const std::uint64_t ahead = seq - last_seq_;  // modulo 2^64, as in Sequence
-  if (ahead == 0 || ahead >= (std::uint64_t{1} << 63)) return 0;
+  const std::uint64_t ahead = Ahead(seq);
+  if (ahead == 0) return 0;
   ++counters_.seq_gaps;
   counters_.seq_missing += ahead;
   last_seq_ = seq;

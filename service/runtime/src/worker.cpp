@@ -195,8 +195,7 @@ void Worker::Process(const QueuedSample& entry) {
   }
   if (entry.drops_only) {  // the queue's drops of a device that sent nothing since
     std::size_t slot = 0;
-    DeviceTracker* tracker = registry_.Find(entry.device);
-    if (tracker != nullptr && registry_.FindSlot(entry.device, &slot)) {
+    if (DeviceTracker* tracker = registry_.Find(entry.device, &slot)) {
       // The estimator is told now: the next reading's sequence number follows the drops'.
       const std::uint64_t missing =
           tracker->OnQueueDropsThrough(entry.writer, entry.seq, entry.dropped_before);

@@ -111,9 +111,12 @@ class DeviceRegistry {
     *slot = it->second.slot;
     return true;
   }
-  DeviceTracker* Find(const DeviceKey& key) noexcept {
+  // With slot, also the device's slot there.
+  DeviceTracker* Find(const DeviceKey& key, std::size_t* slot = nullptr) noexcept {
     const auto it = devices_.find(key);
-    return it != devices_.end() ? &it->second.tracker : nullptr;
+    if (it == devices_.end()) return nullptr;
+    if (slot != nullptr) *slot = it->second.slot;
+    return &it->second.tracker;
   }
   // A writer left DDS: every device it owned may be taken over by the next writer at once.
   void WriterGone(const WriterId& writer) noexcept {

@@ -69,6 +69,8 @@ class DeviceTracker {
  private:
   void TakeOver(std::int64_t t_ns, ArrivalVerdict* verdict) noexcept;
   void Sequence(std::uint64_t seq, ArrivalVerdict* verdict) noexcept;
+  // How far seq is ahead of the last one, modulo 2^64; 0 when it is not ahead.
+  std::uint64_t Ahead(std::uint64_t seq) const noexcept;
 
   std::int64_t takeover_after_ns_ = 0;
   bool have_writer_ = false;
