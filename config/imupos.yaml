@@ -505,10 +505,11 @@ service:
 
   # Memory one device's estimator may hold: its windows (stillness.window_s, bias.rest_window) are
   # sized at start and checked against it, so that max_devices estimators fit the host.
-  # The default caps 1024 devices at 1 GiB; the default windows need about 0.3 MiB, the paper
-  # detector's (two 0.5 s steps of history at up to 4 kHz) about 0.75 MiB.
+  # The default caps 1024 devices at 2 GiB; the default windows need about 0.73 MiB, the paper
+  # detector's (two 0.5 s steps of history, and the rest window's samples of its 1 s lag, at up
+  # to 4 kHz) about 1.23 MiB.
   # Unit: MiB. Range: [0.01, 4096].
-  device_memory_mb: 1.0
+  device_memory_mb: 2.0
 
   # A device silent this long is reported stale.
   # Unit: s. Range: [0.01, 86400].

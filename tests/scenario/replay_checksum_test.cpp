@@ -23,7 +23,7 @@ namespace imupos::scenario_test {
 namespace {
 
 constexpr std::uint64_t kExpectedChecksum =
-    0x91855806c01fe450ULL;  // the de-drift's ramp over the detection lag, the 4 s tilt low-pass
+    0xf459375dd10d0451ULL;  // the de-drift's ramp over the detection lag, the 4 s tilt low-pass
 
 class Fnv1a {
  public:

@@ -43,7 +43,7 @@ class StateMachine {
         gate_(c.gate),
         detector_(MakeRestDetector(c.stillness)),
         gates_(c.stillness, detector_->force_gates_apply()),
-        estimates_(c.bias, c.stillness),
+        estimates_(c.bias, c.stillness, static_cast<std::int64_t>(detector_->lag_s() * kNsPerS)),
         levelling_(c.attitude, c.stillness.tilt_drift_allowance_rad_s),
         tilt_(c.attitude),
         mount_(c.mount),
@@ -268,6 +268,8 @@ void StateMachine::StepUnaligned(const ImuSample& s, bool rest_claimed) noexcept
       resumed_ ? config_.stillness.min_still_s
                : std::max(config_.alignment.rest_s, config_.stillness.min_still_s);
   if (RestClaimAge(s.t_ns) >= rest_needed_s) {
+    // The whole window, the detector lag's samples included (cutting them off, as the biases
+    // are, was tried: mixed on the recordings).
     RestStats st;
     if (estimates_.Stats(s.t_ns, &st)) Align(st, s.t_ns);
   }
@@ -621,7 +623,8 @@ std::size_t EstimatorMemoryBytes(const EstimatorConfig& config) {
   if (config.stillness.detector == DetectorKind::kStatistical) {
     bytes += WindowStatisticDetector::MemoryBytes(config.stillness);
   }
-  bytes += RestWindow::MemoryBytes(static_cast<std::size_t>(std::max(config.bias.rest_window, 1)));
+  bytes += RestWindow::MemoryBytes(static_cast<std::size_t>(std::max(config.bias.rest_window, 1)),
+                                   static_cast<std::int64_t>(lag_s * kNsPerS));
   bytes +=
       Strapdown::MemoryBytes(Strapdown::HistoryCapacity(lag_s, config.integration.onset_margin_s));
   return bytes;

@@ -5,10 +5,11 @@
 
 namespace imupos::core {
 
-RestEstimates::RestEstimates(const BiasConfig& bias, const StillnessConfig& stillness)
+RestEstimates::RestEstimates(const BiasConfig& bias, const StillnessConfig& stillness,
+                             std::int64_t lag_ns)
     : config_(bias),
       stillness_(stillness),
-      window_(static_cast<std::size_t>(std::max(bias.rest_window, 1))) {}
+      window_(static_cast<std::size_t>(std::max(bias.rest_window, 1)), lag_ns) {}
 
 void RestEstimates::Reset() noexcept {
   ForgetRest();

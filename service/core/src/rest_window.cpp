@@ -5,32 +5,77 @@
 
 namespace imupos::core {
 
-RestWindow::RestWindow(std::size_t capacity)
-    : samples_(capacity), ordered_(kChannels, SortedBlocks(samples_.capacity())) {}
+RestWindow::RestWindow(std::size_t window, std::int64_t hold_lag_ns)
+    : window_(std::max<std::size_t>(window, 1)),
+      hold_lag_ns_(hold_lag_ns > 0 ? hold_lag_ns : 0),
+      samples_(SampleCapacity(window, hold_lag_ns)),
+      ordered_(kChannels, SortedBlocks(window_)) {}
 
-void RestWindow::HoldUpTo(std::size_t n) noexcept {
-  for (; held_ < n; ++held_) {
-    for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(samples_[held_], c));
-  }
-  while (held_ > n) {
-    --held_;
-    for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(samples_[held_], c));
-  }
+std::size_t RestWindow::SampleCapacity(std::size_t window, std::int64_t hold_lag_ns) {
+  const double lag_s = hold_lag_ns > 0 ? static_cast<double>(hold_lag_ns) * 1e-9 : 0.0;
+  return std::max<std::size_t>(window, 1) +
+         static_cast<std::size_t>(std::ceil(lag_s * kMaxRateHz)) + 1;
+}
+
+void RestWindow::Hold(std::size_t i) noexcept {
+  for (int c = 0; c < kChannels; ++c) ordered_[c].Insert(Value(samples_[i], c));
+}
+
+void RestWindow::Release(std::size_t i) noexcept {
+  for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(samples_[i], c));
+}
+
+void RestWindow::HoldSlice(std::size_t begin, std::size_t end) noexcept {
+  // Out first, so that the ordered values never exceed the window: those before the new
+  // beginning, then those from the new end on.
+  for (std::size_t i = begin_; i < std::min(begin, end_); ++i) Release(i);
+  for (std::size_t i = std::max(end, std::max(begin_, begin)); i < end_; ++i) Release(i);
+  for (std::size_t i = begin; i < std::min(end, begin_); ++i) Hold(i);
+  for (std::size_t i = std::max(begin, std::max(end_, begin)); i < end; ++i) Hold(i);
+  begin_ = begin;
+  end_ = end;
+}
+
+void RestWindow::SliceUpTo(std::int64_t cutoff_t_ns, std::size_t* begin,
+                           std::size_t* end) const noexcept {
+  // Samples are in time order, so the later ones are the last few (a detector lag), found from
+  // the newest.
+  std::size_t n = samples_.size();
+  while (n > 0 && samples_[n - 1].t_ns > cutoff_t_ns) --n;
+  *end = n;
+  *begin = n > window_ ? n - window_ : 0;
+}
+
+void RestWindow::HoldLagging() noexcept {
+  if (samples_.empty()) return;
+  std::size_t begin, end;
+  SliceUpTo(samples_.back().t_ns - hold_lag_ns_, &begin, &end);
+  HoldSlice(begin, end);
 }
 
 void RestWindow::Push(const ImuSample& sample) noexcept {
-  if (samples_.full() && held_ > 0) {
-    const ImuSample& oldest = samples_.front();
-    for (int c = 0; c < kChannels; ++c) ordered_[c].Erase(Value(oldest, c));
-    --held_;
+  if (samples_.full()) {
+    // The oldest leaves: out of the ordered values if they hold it, and every index moves down.
+    if (begin_ == 0 && end_ > 0) {
+      Release(0);
+      ++begin_;
+    }
+    begin_ = begin_ > 0 ? begin_ - 1 : 0;
+    end_ = end_ > 0 ? end_ - 1 : 0;
   }
   samples_.PushBack(sample);
-  HoldUpTo(samples_.size() > lag_samples_ ? samples_.size() - lag_samples_ : 0);
+  // The slice is the lagging one between queries, and time only goes on: it moves forward, by
+  // about one sample (the oldest out first: the ordered values hold window_ at most).
+  const std::int64_t limit = sample.t_ns - hold_lag_ns_;
+  for (; end_ < samples_.size() && samples_[end_].t_ns <= limit; ++end_) {
+    if (end_ - begin_ == window_) Release(begin_++);
+    Hold(end_);
+  }
 }
 
 void RestWindow::Clear() noexcept {
   samples_.Clear();
-  held_ = 0;
+  begin_ = end_ = 0;
   for (SortedBlocks& o : ordered_) o.Clear();
 }
 
@@ -62,92 +107,54 @@ RestWindow::Order RestWindow::Describe(const SortedBlocks& values) noexcept {
 }
 
 bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestStats* out) noexcept {
-  // Samples are in time order, so the qualifying ones are a prefix of the buffer: the others are
-  // the last few (a detector lag), found from the newest.
-  std::size_t n = samples_.size();
-  while (n > 0 && samples_[n - 1].t_ns > cutoff_t_ns) --n;
+  std::size_t begin, end;
+  SliceUpTo(cutoff_t_ns, &begin, &end);
+  const std::size_t n = end - begin;
   if (n < std::max<std::size_t>(min_count, 1)) return false;
 
-  // The order statistics of the prefix. The ordered values stay as far behind the newest sample
-  // as the last cut-off did (a detector lag), so that the next cut-off finds them in place; a
-  // query of the whole window takes that tail in and out again.
-  if (n < samples_.size()) lag_samples_ = samples_.size() - n;
-  HoldUpTo(n);
+  // In place for the usual cut-off (hold_lag_ns_ behind the newest); another one takes the
+  // difference in and out again.
+  HoldSlice(begin, end);
   Order order[kChannels];
-  for (int c = 0; c < kChannels; ++c) order[c] = Describe(ordered_[c]);
-  HoldUpTo(samples_.size() > lag_samples_ ? samples_.size() - lag_samples_ : 0);
-
-  // The sums, in time order as they always were (the same bits), the six channels side by side.
-  // With every robust spread above 0 the clip is known already and the kept sums ride along
-  // with the sums; a spread of 0 clips by the standard deviation, which needs a third pass.
-  bool clip_known = true;
-  double clip[kChannels];
+  double mean[kChannels], sd[kChannels], clipped_mean[kChannels];
+  const double count = static_cast<double>(n);
   for (int c = 0; c < kChannels; ++c) {
-    clip_known = clip_known && order[c].spread > 0.0;
-    clip[c] = kClipSpreads * order[c].spread;
-  }
-  double sum[kChannels] = {}, mean[kChannels], ss[kChannels] = {}, kept_sum[kChannels] = {};
-  std::size_t kept[kChannels] = {};
-  // Adding +0.0 leaves a sum that began at +0.0 unchanged, bit for bit: no branch.
-  const auto keep = [&](int c, double x) {
-    const bool k = std::fabs(x - order[c].median) <= clip[c];
-    kept_sum[c] += k ? x : 0.0;
-    kept[c] += k ? 1 : 0;
-  };
-  if (clip_known) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const ImuSample& e = samples_[i];
-      for (int c = 0; c < kChannels; ++c) {
-        const double x = Value(e, c);
-        sum[c] += x;
-        keep(c, x);
-      }
-    }
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const ImuSample& e = samples_[i];
-      for (int c = 0; c < kChannels; ++c) sum[c] += Value(e, c);
-    }
-  }
-  for (int c = 0; c < kChannels; ++c) mean[c] = sum[c] / static_cast<double>(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const ImuSample& e = samples_[i];
-    for (int c = 0; c < kChannels; ++c) {
-      const double d = Value(e, c) - mean[c];
-      ss[c] += d * d;
-    }
-  }
-  double sd[kChannels];
-  for (int c = 0; c < kChannels; ++c) {
-    sd[c] = n > 1 ? std::sqrt(ss[c] / static_cast<double>(n - 1)) : 0.0;
+    const SortedBlocks& values = ordered_[c];
+    order[c] = Describe(values);
+    // From the exact fixed-point sums: n * sum of squares - sum^2 is n (n - 1) times the
+    // variance, exactly, in fixed-point units squared.
+    const SortedBlocks::Wide sum = values.Sum();
+    mean[c] = SortedBlocks::FromFixed(sum) / count;
+    const SortedBlocks::Wide scatter =
+        static_cast<SortedBlocks::Wide>(n) * values.SumOfSquares() - sum * sum;
+    sd[c] =
+        n > 1 ? std::sqrt(SortedBlocks::FromFixedSquared(scatter) / (count * (count - 1.0))) : 0.0;
     // A spread of 0 means more than half the samples share one quantisation step; the standard
     // deviation then says how far the rest reach.
-    if (!(order[c].spread > 0.0)) clip[c] = kClipSpreads * sd[c];
+    const double clip = kClipSpreads * (order[c].spread > 0.0 ? order[c].spread : sd[c]);
+    const SortedBlocks::RangeSum kept =
+        values.Within(order[c].median - clip, order[c].median + clip);
+    clipped_mean[c] = kept.count > 0
+                          ? SortedBlocks::FromFixed(kept.sum) / static_cast<double>(kept.count)
+                          : order[c].median;
   }
-  if (!clip_known) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const ImuSample& e = samples_[i];
-      for (int c = 0; c < kChannels; ++c) keep(c, Value(e, c));
-    }
-  }
+  HoldLagging();
 
   RestStats s;
   s.count = static_cast<std::uint32_t>(n);
-  s.first_t_ns = samples_.front().t_ns;
-  s.last_t_ns = samples_[n - 1].t_ns;
+  s.first_t_ns = samples_[begin].t_ns;
+  s.last_t_ns = samples_[end - 1].t_ns;
   for (int c = 0; c < kChannels; ++c) {
     const int axis = c % 3;
-    const double clipped_mean =
-        kept[c] > 0 ? kept_sum[c] / static_cast<double>(kept[c]) : order[c].median;
     if (c < 3) {
       s.accel_median[axis] = order[c].median;
-      s.accel_clipped_mean[axis] = clipped_mean;
+      s.accel_clipped_mean[axis] = clipped_mean[c];
       s.accel_spread[axis] = order[c].spread;
       s.accel_mean[axis] = mean[c];
       s.accel_std[axis] = sd[c];
     } else {
       s.gyro_median[axis] = order[c].median;
-      s.gyro_clipped_mean[axis] = clipped_mean;
+      s.gyro_clipped_mean[axis] = clipped_mean[c];
       s.gyro_spread[axis] = order[c].spread;
       s.gyro_std[axis] = sd[c];
     }
@@ -157,12 +164,12 @@ bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
 }
 
 double RestWindow::GyroBlockMeanStd(std::int64_t block_ns) const noexcept {
-  if (samples_.empty() || block_ns <= 0) return 0.0;
+  if (end_ <= begin_ || block_ns <= 0) return 0.0;
   Eigen::Vector3d block_sum = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
   std::size_t in_block = 0, blocks = 0;
-  std::int64_t block_start = samples_.front().t_ns;
-  for (std::size_t i = 0; i < samples_.size(); ++i) {
+  std::int64_t block_start = samples_[begin_].t_ns;
+  for (std::size_t i = begin_; i < end_; ++i) {
     const ImuSample& e = samples_[i];
     if (e.t_ns - block_start >= block_ns) {
       if (in_block > 0) {

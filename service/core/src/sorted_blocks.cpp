@@ -42,23 +42,43 @@ SortedBlocks::SortedBlocks(std::size_t capacity)
       free_(),
       order_(count_.size(), 0),
       max_(count_.size(), 0.0),
-      prefix_(count_.size(), 0) {
+      block_sum_(count_.size(), 0),
+      prefix_(count_.size(), 0),
+      prefix_sum_(count_.size(), 0) {
   free_.reserve(count_.size());
   Clear();
 }
 
 std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
   const std::size_t blocks = 2 * std::max<std::size_t>(capacity, 1) / kBlock + 2;
-  return blocks * (kBlock * sizeof(double) + 4 * sizeof(std::uint32_t) + sizeof(double));
+  return blocks * (kBlock * sizeof(double) + 4 * sizeof(std::uint32_t) + sizeof(double) +
+                   sizeof(std::int64_t) + sizeof(Wide));
 }
 
 void SortedBlocks::Clear() noexcept {
   free_.clear();
   for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
   std::fill(count_.begin(), count_.end(), 0u);
+  std::fill(block_sum_.begin(), block_sum_.end(), std::int64_t{0});
   blocks_ = 0;
   size_ = 0;
+  sum_ = 0;
+  sum_sq_ = 0;
   indexed_ = false;
+}
+
+void SortedBlocks::Add(std::uint32_t block, double v) noexcept {
+  const std::int64_t q = Fixed(v);
+  block_sum_[block] += q;
+  sum_ += q;
+  sum_sq_ += static_cast<Wide>(q) * q;
+}
+
+void SortedBlocks::Take(std::uint32_t block, double v) noexcept {
+  const std::int64_t q = Fixed(v);
+  block_sum_[block] -= q;
+  sum_ -= q;
+  sum_sq_ -= static_cast<Wide>(q) * q;
 }
 
 std::size_t SortedBlocks::FindBlock(double v) const noexcept {
@@ -84,6 +104,7 @@ bool SortedBlocks::Insert(double v) noexcept {
   double* at = data + UpperBound(data, n, v);
   std::memmove(at + 1, at, static_cast<std::size_t>(data + n - at) * sizeof(double));
   *at = v;
+  Add(b, v);
   count_[b] = n + 1;
   max_[position] = data[n];
   ++size_;
@@ -111,6 +132,10 @@ void SortedBlocks::Split(std::size_t position) noexcept {
   const std::uint32_t keep = static_cast<std::uint32_t>(kBlock / 2);
   const std::uint32_t move = count_[b] - keep;
   std::memcpy(Data(nb), Data(b) + keep, move * sizeof(double));
+  std::int64_t moved = 0;
+  for (std::uint32_t i = 0; i < move; ++i) moved += Fixed(Data(nb)[i]);
+  block_sum_[b] -= moved;
+  block_sum_[nb] = moved;
   count_[b] = keep;
   count_[nb] = move;
   std::memmove(&order_[position + 2], &order_[position + 1],
@@ -126,8 +151,10 @@ void SortedBlocks::Merge(std::size_t position) noexcept {
   const std::uint32_t a = order_[position], b = order_[position + 1];
   std::memcpy(Data(a) + count_[a], Data(b), count_[b] * sizeof(double));
   count_[a] += count_[b];
+  block_sum_[a] += block_sum_[b];
   max_[position] = max_[position + 1];
   count_[b] = 0;
+  block_sum_[b] = 0;
   RemovePosition(position + 1);
 }
 
@@ -148,6 +175,7 @@ bool SortedBlocks::Erase(double v) noexcept {
   const std::uint32_t n = count_[b];
   double* at = data + LowerBound(data, n, v);
   if (at == data + n || *at != v) return false;
+  Take(b, v);
   std::memmove(at, at + 1, static_cast<std::size_t>(data + n - at - 1) * sizeof(double));
   count_[b] = n - 1;
   --size_;
@@ -171,9 +199,12 @@ bool SortedBlocks::Erase(double v) noexcept {
 
 void SortedBlocks::Index() const noexcept {
   std::uint32_t total = 0;
+  Wide sum = 0;
   for (std::size_t p = 0; p < blocks_; ++p) {
     total += count_[order_[p]];
+    sum += block_sum_[order_[p]];
     prefix_[p] = total;
+    prefix_sum_[p] = sum;
   }
   indexed_ = true;
 }
@@ -201,6 +232,36 @@ std::size_t SortedBlocks::CountBelow(double v) const noexcept {
   const double* data = Data(order_[position]);
   const std::size_t within = LowerBound(data, count_[order_[position]], v);
   return (position > 0 ? prefix_[position - 1] : 0) + within;
+}
+
+SortedBlocks::RangeSum SortedBlocks::Prefix(double v, bool inclusive) const noexcept {
+  // The first block whose largest value is not in the prefix holds its end.
+  const std::size_t position =
+      inclusive ? UpperBound(max_.data(), blocks_, v) : LowerBound(max_.data(), blocks_, v);
+  RangeSum r;
+  if (position > 0) {
+    r.count = prefix_[position - 1];
+    r.sum = prefix_sum_[position - 1];
+  }
+  if (position == blocks_) return r;
+  const std::uint32_t b = order_[position];
+  const double* data = Data(b);
+  const std::size_t within =
+      inclusive ? UpperBound(data, count_[b], v) : LowerBound(data, count_[b], v);
+  for (std::size_t i = 0; i < within; ++i) r.sum += Fixed(data[i]);
+  r.count += within;
+  return r;
+}
+
+SortedBlocks::RangeSum SortedBlocks::Within(double lo, double hi) const noexcept {
+  RangeSum r;
+  if (!(lo <= hi) || size_ == 0) return r;
+  if (!indexed_) Index();
+  const RangeSum upto = Prefix(hi, true);
+  const RangeSum below = Prefix(lo, false);
+  r.count = upto.count - below.count;
+  r.sum = upto.sum - below.sum;
+  return r;
 }
 
 }  // namespace imupos::core

@@ -102,7 +102,7 @@ TEST(ConfigLoad, WindowsBeyondTheDeviceMemoryBudgetAreRefusedNamingTheKeys) {
   const Errors big_rest = ErrorsOf("bias:\n  rest_window: 1000000\n");
   ASSERT_EQ(big_rest.size(), 1u);
   EXPECT_NE(big_rest[0].find("bias.rest_window = 1000000"), std::string::npos) << big_rest[0];
-  EXPECT_NE(big_rest[0].find("more than service.device_memory_mb (1.0 MiB)"), std::string::npos)
+  EXPECT_NE(big_rest[0].find("more than service.device_memory_mb (2.0 MiB)"), std::string::npos)
       << big_rest[0];
   const Errors long_window = ErrorsOf("stillness:\n  window_s: 10\n");
   ASSERT_EQ(long_window.size(), 1u);

@@ -34,7 +34,7 @@ const Eigen::Quaterniond kLevel = Eigen::Quaterniond::Identity();
 
 // An estimator aligned on 400 quiet samples (1 s) of a level rest.
 RestEstimates Aligned(const BiasConfig& bias = {}) {
-  RestEstimates e(bias, StillnessConfig{});
+  RestEstimates e(bias, StillnessConfig{}, 0);
   e.Reset();
   AddRest(&e, 0, 400, Eigen::Vector3d(0.01, 0, kG), kGyroBias, 0.02, 0.003, 1);
   RestStats st;
@@ -193,7 +193,9 @@ TEST(RestEstimates, ARestsOwnGravityIsPublishedAsAnEstimate) {
   EXPECT_TRUE(b.accepted);
   EXPECT_EQ(b.sample_count, 200u);
   EXPECT_EQ(b.accel_nav_m_s2.head<2>(), Eigen::Vector2d::Zero());  // vertical only
-  EXPECT_NEAR(b.accel_nav_m_s2.z(), std::hypot(0.03, g + 0.004) - g, 1e-12);
+  // Within the fixed-point sums' rounding (half a step).
+  EXPECT_NEAR(b.accel_nav_m_s2.z(), std::hypot(0.03, g + 0.004) - g,
+              0.5 / (1 << SortedBlocks::kFixedBits));
   EXPECT_EQ(b.gyro_body_rad_s, gyro_before);  // the gyro bias stays the last rest's
 }
 
@@ -203,7 +205,7 @@ TEST(RestEstimates, ThePapersMedianOrTheClippedMeanByConfiguration) {
   auto centre = [](BiasEstimatorKind kind) {
     BiasConfig c;
     c.estimator = kind;
-    RestEstimates e(c, StillnessConfig{});
+    RestEstimates e(c, StillnessConfig{}, 0);
     e.Reset();
     for (int k = 0; k < 100; ++k) {
       ImuSample s;
@@ -219,7 +221,9 @@ TEST(RestEstimates, ThePapersMedianOrTheClippedMeanByConfiguration) {
     return e.bias().gyro_body_rad_s.z();
   };
   EXPECT_DOUBLE_EQ(centre(BiasEstimatorKind::kMedian), 0.0);
-  EXPECT_NEAR(centre(BiasEstimatorKind::kClippedMean), 0.6e-3, 1e-12);  // none is clipped
+  // None is clipped; within the fixed-point sums' rounding (half a step).
+  EXPECT_NEAR(centre(BiasEstimatorKind::kClippedMean), 0.6e-3,
+              0.5 / (1 << SortedBlocks::kFixedBits));
 }
 
 }  // namespace

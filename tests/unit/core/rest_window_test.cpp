@@ -19,8 +19,9 @@ ImuSample Sample(std::int64_t t, double ax, double gz) {
 }
 
 // The statistics as a pass over the whole window computes them (nth_element for the medians, sums
-// in time order): what RestWindow gave before its values were kept in order, and must still give
-// bit for bit.
+// in time order): what RestWindow gave before its values were kept in order. The order statistics
+// must still be the same bit for bit; the sums are now exact sums of fixed-point values, so the
+// means and standard deviations may differ by the fixed-point rounding (half a step per value).
 struct Reference {
   double mean, sd, median, spread, clipped_mean;
 };
@@ -59,7 +60,10 @@ Reference ReferenceChannel(const std::vector<double>& x) {
   return r;
 }
 
-void ExpectBitIdentical(const std::vector<ImuSample>& used, const RestStats& st) {
+// Half a fixed-point step: how far a mean of rounded values can be from the mean of the values.
+constexpr double kHalfStep = 0.5 / (1 << SortedBlocks::kFixedBits);
+
+void ExpectLikeAPass(const std::vector<ImuSample>& used, const RestStats& st) {
   ASSERT_EQ(st.count, used.size());
   EXPECT_EQ(st.first_t_ns, used.front().t_ns);
   EXPECT_EQ(st.last_t_ns, used.back().t_ns);
@@ -71,30 +75,33 @@ void ExpectBitIdentical(const std::vector<ImuSample>& used, const RestStats& st)
     if (c < 3) {
       EXPECT_EQ(st.accel_median[a], r.median) << "channel " << c;
       EXPECT_EQ(st.accel_spread[a], r.spread) << "channel " << c;
-      EXPECT_EQ(st.accel_clipped_mean[a], r.clipped_mean) << "channel " << c;
-      EXPECT_EQ(st.accel_mean[a], r.mean) << "channel " << c;
-      EXPECT_EQ(st.accel_std[a], r.sd) << "channel " << c;
+      EXPECT_NEAR(st.accel_clipped_mean[a], r.clipped_mean, kHalfStep) << "channel " << c;
+      EXPECT_NEAR(st.accel_mean[a], r.mean, kHalfStep) << "channel " << c;
+      EXPECT_NEAR(st.accel_std[a], r.sd, 2.0 * kHalfStep) << "channel " << c;
     } else {
       EXPECT_EQ(st.gyro_median[a], r.median) << "channel " << c;
       EXPECT_EQ(st.gyro_spread[a], r.spread) << "channel " << c;
-      EXPECT_EQ(st.gyro_clipped_mean[a], r.clipped_mean) << "channel " << c;
-      EXPECT_EQ(st.gyro_std[a], r.sd) << "channel " << c;
+      EXPECT_NEAR(st.gyro_clipped_mean[a], r.clipped_mean, kHalfStep) << "channel " << c;
+      EXPECT_NEAR(st.gyro_std[a], r.sd, 2.0 * kHalfStep) << "channel " << c;
     }
   }
 }
 
 // Windows that slide, cut-offs a detector lag back and none, quantised values (many equal, odd and
-// even counts) and spikes: every statistic equals the whole-window pass's, bit for bit.
-TEST(RestWindow, StatisticsAreBitIdenticalToAPassOverTheWholeWindow) {
+// even counts) and spikes: the order statistics equal the whole-window pass's bit for bit, the
+// sums within the fixed-point rounding.
+TEST(RestWindow, StatisticsAreThoseOfAPassOverTheWholeWindow) {
   std::mt19937_64 rng(19);
   std::normal_distribution<double> noise(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // 1 kHz; the window holds 40 ms of samples beyond the lag it keeps its values at (10 ms).
+  constexpr std::int64_t kStepNs = 1'000'000;
   for (const std::size_t capacity : {16u, 17u, 100u, 1000u}) {
-    RestWindow w(capacity);
+    RestWindow w(capacity, 10 * kStepNs);
     std::vector<ImuSample> all;
     for (int i = 0; i < 2500; ++i) {
       ImuSample s;
-      s.t_ns = 1000 * static_cast<std::int64_t>(i);
+      s.t_ns = kStepNs * static_cast<std::int64_t>(i);
       const double step = i % 700 < 350 ? 0.0 : 1e-3;  // quantised half of the time
       for (int a = 0; a < 3; ++a) {
         double f = (a == 2 ? 9.8 : 0.1) + 0.01 * noise(rng);
@@ -110,22 +117,69 @@ TEST(RestWindow, StatisticsAreBitIdenticalToAPassOverTheWholeWindow) {
       w.Push(s);
       all.push_back(s);
       if (i % 37 != 0) continue;
-      const std::size_t held = std::min(all.size(), capacity);
-      const std::vector<ImuSample> window(all.end() - static_cast<std::ptrdiff_t>(held), all.end());
-      for (const std::size_t lag : {0u, 1u, 5u, 40u}) {
-        if (lag >= held) continue;
-        const std::int64_t cutoff = window[held - 1 - lag].t_ns;
-        const std::vector<ImuSample> used(window.begin(),
-                                          window.end() - static_cast<std::ptrdiff_t>(lag));
+      // The statistics of a cut-off: the last `capacity` samples no later than it.
+      for (const std::size_t lag : {0u, 1u, 5u, 10u, 40u}) {
+        if (lag >= all.size()) continue;
+        const std::int64_t cutoff = all[all.size() - 1 - lag].t_ns;
+        const std::size_t upto = all.size() - lag;
+        const std::size_t n = std::min(upto, capacity);
+        const std::vector<ImuSample> used(all.begin() + static_cast<std::ptrdiff_t>(upto - n),
+                                          all.begin() + static_cast<std::ptrdiff_t>(upto));
         RestStats st;
         ASSERT_TRUE(w.Compute(cutoff, 1, &st));
-        ExpectBitIdentical(used, st);
+        ExpectLikeAPass(used, st);
       }
-      // The samples taken out for a cut-off are back: the whole window again.
-      RestStats full;
-      ASSERT_TRUE(w.Compute(all.back().t_ns, 1, &full));
-      ExpectBitIdentical(window, full);
     }
+  }
+}
+
+void ExpectSame(const RestStats& a, const RestStats& b) {
+  EXPECT_EQ(a.count, b.count);
+  EXPECT_EQ(a.accel_median, b.accel_median);
+  EXPECT_EQ(a.gyro_median, b.gyro_median);
+  EXPECT_EQ(a.accel_clipped_mean, b.accel_clipped_mean);
+  EXPECT_EQ(a.gyro_clipped_mean, b.gyro_clipped_mean);
+  EXPECT_EQ(a.accel_spread, b.accel_spread);
+  EXPECT_EQ(a.gyro_spread, b.gyro_spread);
+  EXPECT_EQ(a.accel_mean, b.accel_mean);
+  EXPECT_EQ(a.accel_std, b.accel_std);
+  EXPECT_EQ(a.gyro_std, b.gyro_std);
+}
+
+// The sums are exact: a window that has slid over thousands of samples (each added, taken in and
+// out for cut-offs, and removed) gives the same statistics, bit for bit, as a new window given
+// only the samples it now holds. A running floating-point sum would carry its history.
+TEST(RestWindow, ASlidWindowsStatisticsEqualThoseOfANewWindowWithItsSamples) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  constexpr std::size_t kCapacity = 300;
+  RestWindow slid(kCapacity);
+  std::vector<ImuSample> all;
+  for (int i = 0; i < 6000; ++i) {
+    ImuSample s;
+    s.t_ns = 1000 * static_cast<std::int64_t>(i);
+    for (int a = 0; a < 3; ++a) {
+      // Large values early (a motion's, 1e3 m/s^2), small ones late: a float sum would keep the
+      // large ones' rounding.
+      const double scale = i < 3000 ? 1000.0 : 0.01;
+      s.accel_m_s2[a] = (a == 2 ? 9.8 : 0.0) + scale * noise(rng);
+      s.gyro_rad_s[a] = 1e-3 * noise(rng) + (i < 3000 ? 10.0 : 0.0);
+    }
+    slid.Push(s);
+    all.push_back(s);
+    if (i % 101 == 0) {
+      RestStats ignored;
+      slid.Compute(s.t_ns - 20000, 1, &ignored);  // a cut-off 20 samples back
+    }
+  }
+  RestWindow fresh(kCapacity);
+  // More than it keeps: it ends with the same samples as the slid one.
+  for (std::size_t i = all.size() - 2 * kCapacity; i < all.size(); ++i) fresh.Push(all[i]);
+  for (const std::int64_t back_ns : {0, 5000, 40000}) {
+    RestStats a, b;
+    ASSERT_TRUE(slid.Compute(all.back().t_ns - back_ns, 1, &a));
+    ASSERT_TRUE(fresh.Compute(all.back().t_ns - back_ns, 1, &b));
+    ExpectSame(a, b);
   }
 }
 
@@ -175,7 +229,7 @@ TEST(RestWindow, ClippedMeanIgnoresASpikeAsTheMedianDoes) {
   RestStats st;
   ASSERT_TRUE(b.Compute(1000, 16, &st));
   // The 19 samples without the spike: 1.00 x7, 1.01 x6, 1.02 x6.
-  EXPECT_NEAR(st.accel_clipped_mean.x(), (7 * 1.00 + 6 * 1.01 + 6 * 1.02) / 19.0, 1e-12);
+  EXPECT_NEAR(st.accel_clipped_mean.x(), (7 * 1.00 + 6 * 1.01 + 6 * 1.02) / 19.0, kHalfStep);
   EXPECT_DOUBLE_EQ(st.gyro_clipped_mean.z(), 0.5);  // all samples equal: spread 0
 }
 

@@ -31,6 +31,30 @@ void ExpectSameOrder(const SortedBlocks& b, const std::deque<double>& values,
         static_cast<std::size_t>(std::lower_bound(s.begin(), s.end(), v) - s.begin());
     ASSERT_EQ(b.CountBelow(v), below) << v;
   }
+  // The exact sums, and those of ranges bounded by stored values, between them and outside.
+  SortedBlocks::Wide sum = 0, sum_sq = 0;
+  for (double v : s) {
+    sum += SortedBlocks::Fixed(v);
+    sum_sq += static_cast<SortedBlocks::Wide>(SortedBlocks::Fixed(v)) * SortedBlocks::Fixed(v);
+  }
+  ASSERT_TRUE(b.Sum() == sum);
+  ASSERT_TRUE(b.SumOfSquares() == sum_sq);
+  for (int i = 0; i < 8 && !s.empty(); ++i) {
+    double lo = s[rng() % s.size()] - (i % 3 == 0 ? 1e-9 : 0.0);
+    double hi = s[rng() % s.size()] + (i % 3 == 1 ? 1e-9 : 0.0);
+    if (i == 7) hi = lo - 1.0;  // an empty range
+    std::size_t count = 0;
+    SortedBlocks::Wide within = 0;
+    for (double v : s) {
+      if (v >= lo && v <= hi) {
+        ++count;
+        within += SortedBlocks::Fixed(v);
+      }
+    }
+    const SortedBlocks::RangeSum r = b.Within(lo, hi);
+    ASSERT_EQ(r.count, count) << lo << " " << hi;
+    ASSERT_TRUE(r.sum == within) << lo << " " << hi;
+  }
 }
 
 TEST(SortedBlocks, EmptyHoldsNothingAndErasesNothing) {
@@ -150,6 +174,19 @@ TEST(SortedBlocks, SortedRunsFillAndDrainFromEitherEnd) {
     values.push_back(-i);
   }
   ExpectSameOrder(b, values, rng);
+}
+
+TEST(SortedBlocks, FixedPointRoundsToTheNearestStepAndClampsAtTheLimit) {
+  constexpr double kStep = 1.0 / (1 << SortedBlocks::kFixedBits);
+  EXPECT_EQ(SortedBlocks::Fixed(0.0), 0);
+  EXPECT_EQ(SortedBlocks::Fixed(1.0), std::int64_t{1} << SortedBlocks::kFixedBits);
+  EXPECT_EQ(SortedBlocks::Fixed(-1.0), -(std::int64_t{1} << SortedBlocks::kFixedBits));
+  EXPECT_EQ(SortedBlocks::Fixed(0.4 * kStep), 0);
+  EXPECT_EQ(SortedBlocks::Fixed(0.6 * kStep), 1);
+  EXPECT_EQ(SortedBlocks::Fixed(-0.6 * kStep), -1);
+  EXPECT_EQ(SortedBlocks::Fixed(1e9), SortedBlocks::Fixed(SortedBlocks::kFixedLimit));
+  EXPECT_EQ(SortedBlocks::Fixed(-1e9), -SortedBlocks::Fixed(SortedBlocks::kFixedLimit));
+  EXPECT_NEAR(SortedBlocks::FromFixed(SortedBlocks::Fixed(9.80665)), 9.80665, 0.5 * kStep);
 }
 
 TEST(KthOfTwo, IsTheKthOfTheMergedSequences) {

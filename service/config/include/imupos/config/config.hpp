@@ -35,7 +35,7 @@ struct ServiceConfig {
   // How long the worker polls the empty queue before it sleeps (us; 0: it sleeps at once).
   std::int32_t worker_spin_us = 0;
   // Memory one device's estimator may hold (MiB): caps 1024 devices at 1 GiB.
-  double device_memory_mb = 1.0;
+  double device_memory_mb = 2.0;
   double stale_after_s = 2.0;  // a device silent this long is reported stale
   // A second writer's readings are refused while the device's owner sent within this long.
   double writer_takeover_s = 2.0;

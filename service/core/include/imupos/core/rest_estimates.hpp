@@ -34,7 +34,8 @@ struct RestNoise {
 
 class RestEstimates {
  public:
-  RestEstimates(const BiasConfig& bias, const StillnessConfig& stillness);
+  // lag_ns: the detector's lag, how far back of the newest sample every statistic is cut off.
+  RestEstimates(const BiasConfig& bias, const StillnessConfig& stillness, std::int64_t lag_ns);
 
   // No estimate, no noise, no rest.
   void Reset() noexcept;

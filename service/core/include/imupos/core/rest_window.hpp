@@ -5,14 +5,15 @@
 // Each channel's values are also kept in order (SortedBlocks), so that the medians and robust
 // spreads of a window of N samples cost O(log^2 N) plus O(N / kBlock) for the index instead of
 // two nth_element passes per channel. The ordered values stay a detector lag behind the newest
-// sample (the cut-off a bias is taken at), so that a cut-off costs nothing and a whole-window
-// query takes that lag in and out again. They are the same order statistics nth_element gives,
-// bit for bit. The means, standard deviations and clipped means are still sums in time order,
-// passes over the window (cheap ones: no selection), because a sum kept any other way rounds
-// differently and the estimator carries that difference into every later pose.
+// sample (hold_lag_ns: the detector's lag, the cut-off every statistic is taken at), so that
+// such a cut-off costs nothing; another one takes the difference in and out again. They are the
+// same order statistics nth_element gives, bit for bit. The means, standard deviations and clipped
+// means come from the ordered values' exact fixed-point sums (SortedBlocks::Fixed, 2^-28 steps): no
+// pass over the window, and the same result however the window got its samples.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -48,30 +49,36 @@ struct RestStats {
 
 class RestWindow {
  public:
-  explicit RestWindow(std::size_t capacity);
-  // The memory of a window of this capacity (its samples and each channel's ordered values).
-  static std::size_t MemoryBytes(std::size_t capacity) {
-    return capacity * sizeof(ImuSample) + kChannels * SortedBlocks::MemoryBytes(capacity);
+  // The statistics are those of the last `window` samples at least hold_lag_ns older than the
+  // newest (the detector's lag: the cut-off every statistic is taken at); the window also keeps
+  // the samples of that lag at up to kMaxRateHz.
+  explicit RestWindow(std::size_t window, std::int64_t hold_lag_ns = 0);
+  // The memory of such a window (its samples and each channel's ordered values).
+  static std::size_t MemoryBytes(std::size_t window, std::int64_t hold_lag_ns) {
+    return SampleCapacity(window, hold_lag_ns) * sizeof(ImuSample) +
+           kChannels * SortedBlocks::MemoryBytes(std::max<std::size_t>(window, 1));
   }
 
   // A sample of the rest (finite: the estimator's gate passed it); when full, the oldest leaves.
   void Push(const ImuSample& sample) noexcept;
   void Clear() noexcept;
+  // The samples kept, the lag's included.
   std::size_t size() const noexcept { return samples_.size(); }
 
-  // Statistics over the buffered samples no later than cutoff_t_ns (later ones may belong to a
-  // motion the detector has not seen yet). False when fewer than min_count qualify. Costs two
-  // or three summing passes over the window, O(log^2 N + N / kBlock) per channel for the order
-  // statistics, and O(log N) per sample between this cut-off and the last one.
+  // Statistics over the last `window` buffered samples no later than cutoff_t_ns (later ones may
+  // belong to a motion the detector has not seen yet). False when fewer than min_count qualify.
+  // Costs O(log^2 N + N / kBlock) per channel for a cut-off hold_lag_ns behind the newest
+  // sample, and O(log N + kBlock) more per sample of difference for any other.
   bool Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestStats* out) noexcept;
 
   // Per-axis standard deviation of the gyro means over consecutive blocks of block_ns (pooled
-  // over axes): the noise a window mean really has, filtered sensors included. 0 when fewer
-  // than four blocks fit.
+  // over axes) of the samples the statistics hold: the noise a window mean really has, filtered
+  // sensors included. 0 when fewer than four blocks fit.
   double GyroBlockMeanStd(std::int64_t block_ns) const noexcept;
 
  private:
   static constexpr int kChannels = 6;  // accel x, y, z, gyro x, y, z
+  static std::size_t SampleCapacity(std::size_t window, std::int64_t hold_lag_ns);
   static double Value(const ImuSample& s, int channel) noexcept {
     return channel < 3 ? s.accel_m_s2[channel] : s.gyro_rad_s[channel - 3];
   }
@@ -81,14 +88,20 @@ class RestWindow {
   };
   static Order Describe(const SortedBlocks& values) noexcept;
 
-  // The ordered values become those of samples_[0, n).
-  void HoldUpTo(std::size_t n) noexcept;
+  void Hold(std::size_t i) noexcept;
+  void Release(std::size_t i) noexcept;
+  // The ordered values become those of samples_[begin, end) (end - begin <= window_).
+  void HoldSlice(std::size_t begin, std::size_t end) noexcept;
+  // The slice of the last window_ samples no later than cutoff_t_ns.
+  void SliceUpTo(std::int64_t cutoff_t_ns, std::size_t* begin, std::size_t* end) const noexcept;
+  // Back to the slice hold_lag_ns_ behind the newest sample.
+  void HoldLagging() noexcept;
 
+  std::size_t window_;
+  std::int64_t hold_lag_ns_;
   RingBuffer<ImuSample> samples_;
-  std::vector<SortedBlocks> ordered_;  // per channel, the values of samples_[0, held_)
-  std::size_t held_ = 0;
-  // How far the ordered values stay behind the newest sample: the last cut-off's samples.
-  std::size_t lag_samples_ = 0;
+  std::vector<SortedBlocks> ordered_;  // per channel, the values of samples_[begin_, end_)
+  std::size_t begin_ = 0, end_ = 0;
 };
 
 }  // namespace imupos::core

@@ -5,6 +5,12 @@
 // from a pool sized once at construction: inserting, erasing and querying never allocate.
 //
 // NaN is never stored (Insert refuses it): it has no place in an order.
+//
+// The sums of the stored values (all of them, their squares, and those in a range of values) are
+// kept exact, in fixed point (Fixed: 2^-kFixedBits steps): an integer sum is the same whatever
+// the order of insertions and removals, so a sliding window's sums never drift from those of a
+// fresh window holding the same values, and a range's sum costs O(log N + kBlock) after the
+// index instead of a pass over the values.
 #pragma once
 
 #include <cstddef>
@@ -15,6 +21,29 @@ namespace imupos::core {
 
 class SortedBlocks {
  public:
+  __extension__ using Wide = __int128;  // holds N * (kFixedLimit * 2^kFixedBits)^2 for N < 2^20
+
+  // The fixed point of the sums: 2^-28 (3.7e-9) steps, far below any sensor's resolution, and
+  // values clamped to +-2^14 (above the sample gate's largest range), so that a window of up to
+  // 2^20 values sums its squares, and n times that, in a Wide without overflow.
+  static constexpr int kFixedBits = 28;
+  static constexpr double kFixedLimit = 16384.0;
+  static_assert(kFixedBits == 28, "FromFixed and FromFixedSquared scale by 2^-28 and 2^-56");
+  static std::int64_t Fixed(double v) noexcept {
+    const double c = v < -kFixedLimit ? -kFixedLimit : (v > kFixedLimit ? kFixedLimit : v);
+    // Adding and taking away 1.5 * 2^52 rounds to the nearest integer (ties to even) in the
+    // default rounding mode, without a call into libm.
+    const double scaled = c * (1 << kFixedBits);
+    return static_cast<std::int64_t>((scaled + 0x1.8p52) - 0x1.8p52);
+  }
+  // A fixed-point sum, and a sum of squares (or products), in the values' units.
+  static double FromFixed(Wide q) noexcept { return static_cast<double>(q) * 0x1p-28; }
+  static double FromFixedSquared(Wide q) noexcept { return static_cast<double>(q) * 0x1p-56; }
+  struct RangeSum {
+    std::size_t count = 0;
+    Wide sum = 0;  // of Fixed(value)
+  };
+
   // Values per block: small enough that an insertion's move is a few cache lines, large enough
   // that the block index stays short (N / 32 entries at most for N values).
   static constexpr std::size_t kBlock = 64;
@@ -38,6 +67,12 @@ class SortedBlocks {
   // How many stored values are below v.
   std::size_t CountBelow(double v) const noexcept;
 
+  // The exact sums of Fixed(value) and of its square over the stored values.
+  Wide Sum() const noexcept { return sum_; }
+  Wide SumOfSquares() const noexcept { return sum_sq_; }
+  // The stored values in [lo, hi]: their count and the sum of their Fixed values.
+  RangeSum Within(double lo, double hi) const noexcept;
+
  private:
   double* Data(std::uint32_t block) noexcept { return &values_[block * kBlock]; }
   const double* Data(std::uint32_t block) const noexcept { return &values_[block * kBlock]; }
@@ -51,16 +86,23 @@ class SortedBlocks {
   void Index() const noexcept;
   // The block position and offset of rank k, after Index().
   void Locate(std::size_t k, std::size_t* position, std::size_t* offset) const noexcept;
+  // The values below v (or at most v when inclusive): count and sum, after Index().
+  RangeSum Prefix(double v, bool inclusive) const noexcept;
+  void Add(std::uint32_t block, double v) noexcept;
+  void Take(std::uint32_t block, double v) noexcept;
 
   std::size_t capacity_;
   std::size_t size_ = 0;
-  std::vector<double> values_;                 // pool: kBlock values per block
-  std::vector<std::uint32_t> count_;           // per pool block: values held
-  std::vector<std::uint32_t> free_;            // pool blocks not in use (a stack)
-  std::vector<std::uint32_t> order_;           // block positions in value order -> pool block
-  std::vector<double> max_;                    // per position: the block's largest value
-  std::size_t blocks_ = 0;                     // positions in use
+  std::vector<double> values_;           // pool: kBlock values per block
+  std::vector<std::uint32_t> count_;     // per pool block: values held
+  std::vector<std::uint32_t> free_;      // pool blocks not in use (a stack)
+  std::vector<std::uint32_t> order_;     // block positions in value order -> pool block
+  std::vector<double> max_;              // per position: the block's largest value
+  std::vector<std::int64_t> block_sum_;  // per pool block: the sum of its Fixed values
+  std::size_t blocks_ = 0;               // positions in use
+  Wide sum_ = 0, sum_sq_ = 0;
   mutable std::vector<std::uint32_t> prefix_;  // per position: values in positions [0, p]
+  mutable std::vector<Wide> prefix_sum_;       // per position: their Fixed sum
   mutable bool indexed_ = true;
 };
 
