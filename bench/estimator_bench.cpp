@@ -15,7 +15,8 @@
 //                          rest, the realistic recording, a 30 s rest, the recording again) with
 //                          bias.rest_window = N: the bias Steps, the motion onsets (the onset
 //                          history integrated again) and the alignment, each timed on its own
-//                          (thread CPU time, the two clock reads included)
+//                          (thread CPU time, the two clock reads included; a Step's time is its
+//                          least over three replays of the stream)
 //   devices/N              N estimators stepped interleaved (sample k of every device, then
 //                          k + 1), each at its own place in the recording: the cache cost of many
 //                          devices in one worker, and heap bytes per device (counted allocator)
@@ -33,6 +34,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <limits>
 #include <map>
 #include <memory>
 #include <new>
@@ -246,31 +248,38 @@ const std::vector<core::ImuSample>& RestMoveRest() {
 }
 
 // Every Step of the stream timed on its own: the slowest, the 99.9th percentile and the mean of
-// the timed Steps (the last includes the clock reads, about a syscall each).
+// the timed Steps (the last includes the clock reads, about a syscall each). The stream is
+// replayed kReplays times from a fresh estimator (the same Steps each time: it is deterministic)
+// and each Step's time is its least over the replays, so that an interrupt or a cache miss on a
+// shared machine does not pass for the cost of a Step; the slowest single timing is reported
+// beside it (max_raw_step_us).
 void BM_WorstStep(benchmark::State& state) {
+  constexpr int kReplays = 3;
   const auto& rec = RestMoveRest();
   core::EstimatorConfig config;
   config.bias.rest_window = static_cast<std::int32_t>(state.range(0));
-  std::vector<double> step_ns;
-  step_ns.reserve(rec.size());
-  std::int64_t max_step_ns = 0;
+  std::vector<double> step_ns(rec.size());
+  std::int64_t max_raw_ns = 0;
   for (auto _ : state) {
-    state.PauseTiming();
-    auto estimator = std::make_unique<core::DeviceEstimator>(config);
-    step_ns.clear();
-    state.ResumeTiming();
-    for (const auto& s : rec) {
-      const std::int64_t t0 = ThreadCpuNs();
-      estimator->Step(s);
-      const std::int64_t dt = ThreadCpuNs() - t0;
-      step_ns.push_back(static_cast<double>(dt));
-      max_step_ns = std::max(max_step_ns, dt);
+    std::fill(step_ns.begin(), step_ns.end(), std::numeric_limits<double>::infinity());
+    for (int replay = 0; replay < kReplays; ++replay) {
+      state.PauseTiming();
+      auto estimator = std::make_unique<core::DeviceEstimator>(config);
+      state.ResumeTiming();
+      for (std::size_t i = 0; i < rec.size(); ++i) {
+        const std::int64_t t0 = ThreadCpuNs();
+        estimator->Step(rec[i]);
+        const std::int64_t dt = ThreadCpuNs() - t0;
+        step_ns[i] = std::min(step_ns[i], static_cast<double>(dt));
+        max_raw_ns = std::max(max_raw_ns, dt);
+      }
+      benchmark::DoNotOptimize(estimator->pose().p_nav_m.data());
     }
-    benchmark::DoNotOptimize(estimator->pose().p_nav_m.data());
   }
-  SetSampleCounters(state, rec.size());
+  SetSampleCounters(state, rec.size() * kReplays);
   std::sort(step_ns.begin(), step_ns.end());
-  state.counters["max_step_us"] = static_cast<double>(max_step_ns) * 1e-3;
+  state.counters["max_step_us"] = step_ns.back() * 1e-3;
+  state.counters["max_raw_step_us"] = static_cast<double>(max_raw_ns) * 1e-3;
   state.counters["p999_step_us"] = ib::Quantile(step_ns, 0.999) * 1e-3;
   state.counters["recording_s"] = ib::RecordingSeconds(rec);
 }
@@ -466,18 +475,20 @@ int main(int argc, char** argv) {
   result.Add("rest_window_transitions", window_transitions);
   result.Add("rest_window_max_step_x_baseline", window_max_x);
   result.Add("rest_window_bias_step_x_baseline", window_bias_x);
-  ib::Json worst_us, worst_p999_us, worst_x;
+  ib::Json worst_us, worst_p999_us, worst_raw_us, worst_x;
   for (auto w : worst_windows) {
     const auto it = f.find("worst_step/" + std::to_string(w));
     if (it == f.end()) continue;
     worst_us.Add(std::to_string(w), it->second.counters.at("max_step_us"));
     worst_p999_us.Add(std::to_string(w), it->second.counters.at("p999_step_us"));
+    worst_raw_us.Add(std::to_string(w), it->second.counters.at("max_raw_step_us"));
     if (base_ns > 0.0) {
       worst_x.Add(std::to_string(w), it->second.counters.at("max_step_us") * 1e3 / base_ns);
     }
   }
   result.Add("worst_step_us", worst_us);
   result.Add("worst_step_p999_us", worst_p999_us);
+  result.Add("worst_step_raw_us", worst_raw_us);
   result.Add("worst_step_x_baseline", worst_x);
   if (first_window_ns > 0.0) {
     result.Add("rest_window_growth", last_window_ns / first_window_ns);
