@@ -112,28 +112,51 @@ bool RestWindow::Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestSt
   const std::size_t n = end - begin;
   if (n < std::max<std::size_t>(min_count, 1)) return false;
 
-  // In place for the usual cut-off (hold_lag_ns_ behind the newest); another one takes the
-  // difference in and out again.
-  HoldSlice(begin, end);
+  // A cut-off later than the held slice's end (a query of the whole window, the lag included):
+  // the order statistics stay those of the held slice, the samples the detector has judged, as
+  // long as it holds at least half as many as asked for, and the sums take the difference in and
+  // out (O(lag)). Any other cut-off moves the held slice there and back, exactly.
+  const bool beside = end > end_ && 2 * (end_ - begin_) >= n;
+  // Held but not asked for, and asked for but not held (begin >= begin_ as end > end_).
+  const std::size_t out_end = std::min(begin, end_), in_begin = std::max(begin, end_);
+  if (!beside) HoldSlice(begin, end);
   Order order[kChannels];
   double mean[kChannels], sd[kChannels], clipped_mean[kChannels];
   const double count = static_cast<double>(n);
   for (int c = 0; c < kChannels; ++c) {
     const SortedBlocks& values = ordered_[c];
     order[c] = Describe(values);
+    SortedBlocks::Wide sum = values.Sum(), sum_sq = values.SumOfSquares();
+    if (beside) {
+      const auto add = [&](std::size_t i, int sign) {
+        const SortedBlocks::Wide q = SortedBlocks::Fixed(Value(samples_[i], c));
+        sum += sign * q;
+        sum_sq += sign * q * q;
+      };
+      for (std::size_t i = begin_; i < out_end; ++i) add(i, -1);
+      for (std::size_t i = in_begin; i < end; ++i) add(i, +1);
+    }
     // From the exact fixed-point sums: n * sum of squares - sum^2 is n (n - 1) times the
     // variance, exactly, in fixed-point units squared.
-    const SortedBlocks::Wide sum = values.Sum();
     mean[c] = SortedBlocks::FromFixed(sum) / count;
-    const SortedBlocks::Wide scatter =
-        static_cast<SortedBlocks::Wide>(n) * values.SumOfSquares() - sum * sum;
+    const SortedBlocks::Wide scatter = static_cast<SortedBlocks::Wide>(n) * sum_sq - sum * sum;
     sd[c] =
         n > 1 ? std::sqrt(SortedBlocks::FromFixedSquared(scatter) / (count * (count - 1.0))) : 0.0;
     // A spread of 0 means more than half the samples share one quantisation step; the standard
     // deviation then says how far the rest reach.
     const double clip = kClipSpreads * (order[c].spread > 0.0 ? order[c].spread : sd[c]);
-    const SortedBlocks::RangeSum kept =
-        values.Within(order[c].median - clip, order[c].median + clip);
+    const double lo = order[c].median - clip, hi = order[c].median + clip;
+    SortedBlocks::RangeSum kept = values.Within(lo, hi);
+    if (beside) {
+      const auto keep = [&](std::size_t i, int sign) {
+        const double x = Value(samples_[i], c);
+        if (!(x >= lo && x <= hi)) return;
+        kept.count = sign > 0 ? kept.count + 1 : kept.count - 1;
+        kept.sum += sign * static_cast<SortedBlocks::Wide>(SortedBlocks::Fixed(x));
+      };
+      for (std::size_t i = begin_; i < out_end; ++i) keep(i, -1);
+      for (std::size_t i = in_begin; i < end; ++i) keep(i, +1);
+    }
     clipped_mean[c] = kept.count > 0
                           ? SortedBlocks::FromFixed(kept.sum) / static_cast<double>(kept.count)
                           : order[c].median;

@@ -43,8 +43,7 @@ SortedBlocks::SortedBlocks(std::size_t capacity)
       order_(count_.size(), 0),
       max_(count_.size(), 0.0),
       block_sum_(count_.size(), 0),
-      prefix_(count_.size(), 0),
-      prefix_sum_(count_.size(), 0) {
+      prefix_(count_.size(), 0) {
   free_.reserve(count_.size());
   Clear();
 }
@@ -52,14 +51,26 @@ SortedBlocks::SortedBlocks(std::size_t capacity)
 std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
   const std::size_t blocks = 2 * std::max<std::size_t>(capacity, 1) / kBlock + 2;
   return blocks * (kBlock * sizeof(double) + 4 * sizeof(std::uint32_t) + sizeof(double) +
-                   sizeof(std::int64_t) + sizeof(Wide));
+                   sizeof(std::int64_t));
 }
 
 void SortedBlocks::Clear() noexcept {
-  free_.clear();
-  for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
-  std::fill(count_.begin(), count_.end(), 0u);
-  std::fill(block_sum_.begin(), block_sum_.end(), std::int64_t{0});
+  if (free_.size() + blocks_ != count_.size()) {
+    // Not yet set up (construction): every pool block is free.
+    free_.clear();
+    for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
+    std::fill(count_.begin(), count_.end(), 0u);
+    std::fill(block_sum_.begin(), block_sum_.end(), std::int64_t{0});
+  } else {
+    // Only the blocks in use go back: O(N / kBlock) for N values held, not for the capacity (a
+    // rest's end clears a window that may hold far fewer values than it could).
+    for (std::size_t p = blocks_; p-- > 0;) {
+      const std::uint32_t b = order_[p];
+      count_[b] = 0;
+      block_sum_[b] = 0;
+      free_.push_back(b);
+    }
+  }
   blocks_ = 0;
   size_ = 0;
   sum_ = 0;
@@ -199,12 +210,9 @@ bool SortedBlocks::Erase(double v) noexcept {
 
 void SortedBlocks::Index() const noexcept {
   std::uint32_t total = 0;
-  Wide sum = 0;
   for (std::size_t p = 0; p < blocks_; ++p) {
     total += count_[order_[p]];
-    sum += block_sum_[order_[p]];
     prefix_[p] = total;
-    prefix_sum_[p] = sum;
   }
   indexed_ = true;
 }
@@ -234,33 +242,47 @@ std::size_t SortedBlocks::CountBelow(double v) const noexcept {
   return (position > 0 ? prefix_[position - 1] : 0) + within;
 }
 
-SortedBlocks::RangeSum SortedBlocks::Prefix(double v, bool inclusive) const noexcept {
-  // The first block whose largest value is not in the prefix holds its end.
-  const std::size_t position =
-      inclusive ? UpperBound(max_.data(), blocks_, v) : LowerBound(max_.data(), blocks_, v);
+SortedBlocks::RangeSum SortedBlocks::Below(double lo) const noexcept {
+  // From the smallest up: a clip's tail is a few blocks at most.
   RangeSum r;
-  if (position > 0) {
-    r.count = prefix_[position - 1];
-    r.sum = prefix_sum_[position - 1];
+  std::size_t p = 0;
+  for (; p < blocks_ && max_[p] < lo; ++p) {
+    r.count += count_[order_[p]];
+    r.sum += block_sum_[order_[p]];
   }
-  if (position == blocks_) return r;
-  const std::uint32_t b = order_[position];
-  const double* data = Data(b);
-  const std::size_t within =
-      inclusive ? UpperBound(data, count_[b], v) : LowerBound(data, count_[b], v);
+  if (p == blocks_) return r;
+  const double* data = Data(order_[p]);
+  const std::size_t within = LowerBound(data, count_[order_[p]], lo);
   for (std::size_t i = 0; i < within; ++i) r.sum += Fixed(data[i]);
   r.count += within;
+  return r;
+}
+
+SortedBlocks::RangeSum SortedBlocks::Above(double hi) const noexcept {
+  // From the largest down, as Below.
+  RangeSum r;
+  std::size_t p = blocks_;
+  for (; p > 0 && Data(order_[p - 1])[0] > hi; --p) {
+    r.count += count_[order_[p - 1]];
+    r.sum += block_sum_[order_[p - 1]];
+  }
+  if (p == 0) return r;
+  const std::uint32_t b = order_[p - 1];
+  const double* data = Data(b);
+  for (std::size_t i = UpperBound(data, count_[b], hi); i < count_[b]; ++i) {
+    r.sum += Fixed(data[i]);
+    ++r.count;
+  }
   return r;
 }
 
 SortedBlocks::RangeSum SortedBlocks::Within(double lo, double hi) const noexcept {
   RangeSum r;
   if (!(lo <= hi) || size_ == 0) return r;
-  if (!indexed_) Index();
-  const RangeSum upto = Prefix(hi, true);
-  const RangeSum below = Prefix(lo, false);
-  r.count = upto.count - below.count;
-  r.sum = upto.sum - below.sum;
+  // All less the two tails: a clip keeps nearly every value, so the tails are short.
+  const RangeSum below = Below(lo), above = Above(hi);
+  r.count = size_ - below.count - above.count;
+  r.sum = sum_ - below.sum - above.sum;
   return r;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "imupos/core/rest_window.hpp"
@@ -24,6 +25,9 @@ ImuSample Sample(std::int64_t t, double ax, double gz) {
 // means and standard deviations may differ by the fixed-point rounding (half a step per value).
 struct Reference {
   double mean, sd, median, spread, clipped_mean;
+  // A value at the clip's edge (quantised values and a clip of 4 standard deviations, which the
+  // fixed point moves by its rounding): kept by one and not the other, so not compared.
+  bool clip_edge;
 };
 
 double ReferenceMedian(std::vector<double> v) {
@@ -34,7 +38,9 @@ double ReferenceMedian(std::vector<double> v) {
   return m;
 }
 
-Reference ReferenceChannel(const std::vector<double>& x) {
+// x: the values the sums are of; ordered: those the order statistics are of (the same, or the
+// held slice when a cut-off is later than it).
+Reference ReferenceChannel(const std::vector<double>& x, const std::vector<double>& ordered) {
   Reference r{};
   const std::size_t n = x.size();
   double sum = 0.0;
@@ -43,14 +49,15 @@ Reference ReferenceChannel(const std::vector<double>& x) {
   double ss = 0.0;
   for (double v : x) ss += (v - r.mean) * (v - r.mean);
   r.sd = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
-  r.median = ReferenceMedian(x);
-  std::vector<double> dev(n);
-  for (std::size_t i = 0; i < n; ++i) dev[i] = std::fabs(x[i] - r.median);
+  r.median = ReferenceMedian(ordered);
+  std::vector<double> dev(ordered.size());
+  for (std::size_t i = 0; i < ordered.size(); ++i) dev[i] = std::fabs(ordered[i] - r.median);
   r.spread = 1.4826 * ReferenceMedian(dev);
   const double clip = kClipSpreads * (r.spread > 0.0 ? r.spread : r.sd);
   double kept_sum = 0.0;
   std::size_t kept = 0;
   for (double v : x) {
+    r.clip_edge = r.clip_edge || std::fabs(std::fabs(v - r.median) - clip) <= 1e-9 * clip;
     if (std::fabs(v - r.median) <= clip) {
       kept_sum += v;
       ++kept;
@@ -63,25 +70,31 @@ Reference ReferenceChannel(const std::vector<double>& x) {
 // Half a fixed-point step: how far a mean of rounded values can be from the mean of the values.
 constexpr double kHalfStep = 0.5 / (1 << SortedBlocks::kFixedBits);
 
-void ExpectLikeAPass(const std::vector<ImuSample>& used, const RestStats& st) {
+void ExpectLikeAPass(const std::vector<ImuSample>& used, const std::vector<ImuSample>& ordered,
+                     const RestStats& st) {
   ASSERT_EQ(st.count, used.size());
   EXPECT_EQ(st.first_t_ns, used.front().t_ns);
   EXPECT_EQ(st.last_t_ns, used.back().t_ns);
   for (int c = 0; c < 6; ++c) {
-    std::vector<double> x;
+    std::vector<double> x, o;
     for (const ImuSample& s : used) x.push_back(c < 3 ? s.accel_m_s2[c] : s.gyro_rad_s[c - 3]);
-    const Reference r = ReferenceChannel(x);
+    for (const ImuSample& s : ordered) o.push_back(c < 3 ? s.accel_m_s2[c] : s.gyro_rad_s[c - 3]);
+    const Reference r = ReferenceChannel(x, o);
     const int a = c % 3;
     if (c < 3) {
       EXPECT_EQ(st.accel_median[a], r.median) << "channel " << c;
       EXPECT_EQ(st.accel_spread[a], r.spread) << "channel " << c;
-      EXPECT_NEAR(st.accel_clipped_mean[a], r.clipped_mean, kHalfStep) << "channel " << c;
+      if (!r.clip_edge) {
+        EXPECT_NEAR(st.accel_clipped_mean[a], r.clipped_mean, kHalfStep) << "channel " << c;
+      }
       EXPECT_NEAR(st.accel_mean[a], r.mean, kHalfStep) << "channel " << c;
       EXPECT_NEAR(st.accel_std[a], r.sd, 2.0 * kHalfStep) << "channel " << c;
     } else {
       EXPECT_EQ(st.gyro_median[a], r.median) << "channel " << c;
       EXPECT_EQ(st.gyro_spread[a], r.spread) << "channel " << c;
-      EXPECT_NEAR(st.gyro_clipped_mean[a], r.clipped_mean, kHalfStep) << "channel " << c;
+      if (!r.clip_edge) {
+        EXPECT_NEAR(st.gyro_clipped_mean[a], r.clipped_mean, kHalfStep) << "channel " << c;
+      }
       EXPECT_NEAR(st.gyro_std[a], r.sd, 2.0 * kHalfStep) << "channel " << c;
     }
   }
@@ -96,7 +109,8 @@ TEST(RestWindow, StatisticsAreThoseOfAPassOverTheWholeWindow) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // 1 kHz; the window holds 40 ms of samples beyond the lag it keeps its values at (10 ms).
   constexpr std::int64_t kStepNs = 1'000'000;
-  for (const std::size_t capacity : {16u, 17u, 100u, 1000u}) {
+  // (4: a window shorter than the lag, whose held slice and whole window do not overlap.)
+  for (const std::size_t capacity : {4u, 16u, 17u, 100u, 1000u}) {
     RestWindow w(capacity, 10 * kStepNs);
     std::vector<ImuSample> all;
     for (int i = 0; i < 2500; ++i) {
@@ -117,17 +131,26 @@ TEST(RestWindow, StatisticsAreThoseOfAPassOverTheWholeWindow) {
       w.Push(s);
       all.push_back(s);
       if (i % 37 != 0) continue;
-      // The statistics of a cut-off: the last `capacity` samples no later than it.
+      // The statistics of a cut-off: the last `capacity` samples no later than it. The order
+      // statistics of a cut-off later than the held slice (10 samples back) are the held
+      // slice's when that holds at least half as many.
+      const auto last_before = [&](std::size_t back) {
+        const std::size_t upto = all.size() > back ? all.size() - back : 0;
+        const std::size_t n = std::min(upto, capacity);
+        return std::vector<ImuSample>(all.begin() + static_cast<std::ptrdiff_t>(upto - n),
+                                      all.begin() + static_cast<std::ptrdiff_t>(upto));
+      };
+      const std::vector<ImuSample> held = last_before(10);
       for (const std::size_t lag : {0u, 1u, 5u, 10u, 40u}) {
         if (lag >= all.size()) continue;
         const std::int64_t cutoff = all[all.size() - 1 - lag].t_ns;
-        const std::size_t upto = all.size() - lag;
-        const std::size_t n = std::min(upto, capacity);
-        const std::vector<ImuSample> used(all.begin() + static_cast<std::ptrdiff_t>(upto - n),
-                                          all.begin() + static_cast<std::ptrdiff_t>(upto));
+        const std::vector<ImuSample> used = last_before(lag);
+        const bool beside = lag < 10 && 2 * held.size() >= used.size();
+        SCOPED_TRACE("capacity " + std::to_string(capacity) + ", sample " + std::to_string(i) +
+                     ", cut-off " + std::to_string(lag) + " back");
         RestStats st;
         ASSERT_TRUE(w.Compute(cutoff, 1, &st));
-        ExpectLikeAPass(used, st);
+        ExpectLikeAPass(used, beside ? held : used, st);
       }
     }
   }

@@ -67,8 +67,11 @@ class RestWindow {
 
   // Statistics over the last `window` buffered samples no later than cutoff_t_ns (later ones may
   // belong to a motion the detector has not seen yet). False when fewer than min_count qualify.
-  // Costs O(log^2 N + N / kBlock) per channel for a cut-off hold_lag_ns behind the newest
-  // sample, and O(log N + kBlock) more per sample of difference for any other.
+  // For a cut-off later than hold_lag_ns behind the newest sample (the whole window, say), the
+  // medians and spreads, and so the clip, are those of the samples that far behind, the ones the
+  // detector has judged, when they are at least half as many as asked for; the sums are always
+  // of the asked-for samples. Costs O(log^2 N + N / kBlock) per channel, plus O(1) per sample of
+  // difference for a later cut-off and O(log N + kBlock) per sample for an earlier one.
   bool Compute(std::int64_t cutoff_t_ns, std::size_t min_count, RestStats* out) noexcept;
 
   // Per-axis standard deviation of the gyro means over consecutive blocks of block_ns (pooled

@@ -9,8 +9,8 @@
 // The sums of the stored values (all of them, their squares, and those in a range of values) are
 // kept exact, in fixed point (Fixed: 2^-kFixedBits steps): an integer sum is the same whatever
 // the order of insertions and removals, so a sliding window's sums never drift from those of a
-// fresh window holding the same values, and a range's sum costs O(log N + kBlock) after the
-// index instead of a pass over the values.
+// fresh window holding the same values, and a range's sum costs the blocks outside it (a clip's
+// tails: a few) instead of a pass over the values.
 #pragma once
 
 #include <cstddef>
@@ -70,7 +70,8 @@ class SortedBlocks {
   // The exact sums of Fixed(value) and of its square over the stored values.
   Wide Sum() const noexcept { return sum_; }
   Wide SumOfSquares() const noexcept { return sum_sq_; }
-  // The stored values in [lo, hi]: their count and the sum of their Fixed values.
+  // The stored values in [lo, hi]: their count and the sum of their Fixed values. Costs
+  // O(kBlock) plus a step per block below lo or above hi (a clip's tails: few).
   RangeSum Within(double lo, double hi) const noexcept;
 
  private:
@@ -86,8 +87,9 @@ class SortedBlocks {
   void Index() const noexcept;
   // The block position and offset of rank k, after Index().
   void Locate(std::size_t k, std::size_t* position, std::size_t* offset) const noexcept;
-  // The values below v (or at most v when inclusive): count and sum, after Index().
-  RangeSum Prefix(double v, bool inclusive) const noexcept;
+  // The values below lo, and those above hi: count and sum, in O(blocks of them + kBlock).
+  RangeSum Below(double lo) const noexcept;
+  RangeSum Above(double hi) const noexcept;
   void Add(std::uint32_t block, double v) noexcept;
   void Take(std::uint32_t block, double v) noexcept;
 
@@ -102,7 +104,6 @@ class SortedBlocks {
   std::size_t blocks_ = 0;               // positions in use
   Wide sum_ = 0, sum_sq_ = 0;
   mutable std::vector<std::uint32_t> prefix_;  // per position: values in positions [0, p]
-  mutable std::vector<Wide> prefix_sum_;       // per position: their Fixed sum
   mutable bool indexed_ = true;
 };
 
