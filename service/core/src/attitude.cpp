@@ -5,11 +5,22 @@
 namespace imupos::core {
 
 Eigen::Quaterniond RotationVectorToQuaternion(const Eigen::Vector3d& r) noexcept {
-  const double angle = r.norm();
-  if (angle < 1e-12) {
-    // Second-order series; normalised so repeated products stay unit length.
-    return Eigen::Quaterniond(1.0, 0.5 * r.x(), 0.5 * r.y(), 0.5 * r.z()).normalized();
+  // h = angle / 2. Below h = 0.05 (an angle of 0.1 rad: 100 rad/s over a 1 kHz step) the series
+  // of cos h and of sin h / h to h^8 are exact to double precision (the first term left out,
+  // h^10 / 10!, is below 3e-20), and need neither the square root nor sin and cos.
+  const double h2 = 0.25 * r.squaredNorm();
+  if (h2 < 0.0025) {
+    // Products with the constants' reciprocals (folded at compile time), not divisions.
+    const double c =
+        1.0 - h2 * (1.0 / 2) *
+                  (1.0 - h2 * (1.0 / 12) * (1.0 - h2 * (1.0 / 30) * (1.0 - h2 * (1.0 / 56))));
+    const double sinc =
+        1.0 - h2 * (1.0 / 6) *
+                  (1.0 - h2 * (1.0 / 20) * (1.0 - h2 * (1.0 / 42) * (1.0 - h2 * (1.0 / 72))));
+    const double k = 0.5 * sinc;  // sin(h) / angle
+    return Eigen::Quaterniond(c, k * r.x(), k * r.y(), k * r.z());
   }
+  const double angle = r.norm();
   const double half = 0.5 * angle;
   const Eigen::Vector3d axis_sin = r * (std::sin(half) / angle);
   return Eigen::Quaterniond(std::cos(half), axis_sin.x(), axis_sin.y(), axis_sin.z());

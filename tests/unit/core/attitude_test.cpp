@@ -30,6 +30,22 @@ TEST(Attitude, QuaternionPropagationMatchesAnExactRotation) {
   EXPECT_NEAR(q.angularDistance(expected), 0.0, 1e-10);
 }
 
+// The small-angle series (up to 0.1 rad) and sin/cos above it: both the rotation of the vector,
+// unit length, to the last bits of a double, on each side of the switch.
+TEST(Attitude, RotationVectorsGiveTheirExactRotationOnEachSideOfTheSeriesLimit) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  for (const double angle :
+       {0.0, 1e-300, 1e-12, 1e-6, 1e-3, 0.01, 0.0999999, 0.1, 0.1000001, 0.5, 3.0}) {
+    const Eigen::Quaterniond q = RotationVectorToQuaternion(angle * axis);
+    const Eigen::Quaterniond exact(std::cos(0.5 * angle), std::sin(0.5 * angle) * axis.x(),
+                                   std::sin(0.5 * angle) * axis.y(),
+                                   std::sin(0.5 * angle) * axis.z());
+    EXPECT_NEAR(q.w(), exact.w(), 4e-16) << angle;
+    EXPECT_NEAR((q.vec() - exact.vec()).norm(), 0.0, 4e-16) << angle;
+    EXPECT_NEAR(q.norm(), 1.0, 4e-16) << angle;
+  }
+}
+
 TEST(Attitude, LargeRotationsAreNotSmallAngleIntegrated) {
   // Half a turn about x then half about y is not a turn about (x+y): a single-integrated
   // angle vector would say so.
