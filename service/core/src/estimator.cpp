@@ -43,15 +43,15 @@ class StateMachine {
         gate_(c.gate),
         detector_(MakeRestDetector(c.stillness)),
         gates_(c.stillness, detector_->force_gates_apply()),
-        estimates_(c.bias, c.stillness, static_cast<std::int64_t>(detector_->lag_s() * kNsPerS)),
+        estimates_(c.bias, c.stillness, SToNs(detector_->lag_s())),
         levelling_(c.attitude, c.stillness.tilt_drift_allowance_rad_s),
         tilt_(c.attitude),
         mount_(c.mount),
         covariance_(c.uncertainty, c.attitude.gyro_rate_error_fraction,
                     c.stillness.horizontal_accel_limit_m_s2, detector_->lag_s()),
         strapdown_(Strapdown::HistoryCapacity(detector_->lag_s(), c.integration.onset_margin_s)),
-        lag_ns_(static_cast<std::int64_t>(detector_->lag_s() * kNsPerS)),
-        onset_margin_ns_(static_cast<std::int64_t>(c.integration.onset_margin_s * kNsPerS)) {
+        lag_ns_(SToNs(detector_->lag_s())),
+        onset_margin_ns_(SToNs(c.integration.onset_margin_s)) {
     Reset();
   }
 
@@ -347,8 +347,7 @@ void StateMachine::RestartAtZeroVelocity(std::int64_t t_ns) noexcept {
 void StateMachine::Calibrate() noexcept {
   // The spread of the gyro's window means (below the per-sample noise over sqrt(n) when the
   // gyro wanders).
-  ApplyNoise(estimates_.window().GyroBlockMeanStd(
-      static_cast<std::int64_t>(config_.stillness.window_s * kNsPerS)));
+  ApplyNoise(estimates_.window().GyroBlockMeanStd(SToNs(config_.stillness.window_s)));
 }
 
 void StateMachine::ApplyNoise(double window_mean_sigma_rad_s) noexcept {
@@ -624,7 +623,7 @@ std::size_t EstimatorMemoryBytes(const EstimatorConfig& config) {
     bytes += WindowStatisticDetector::MemoryBytes(config.stillness);
   }
   bytes += RestWindow::MemoryBytes(static_cast<std::size_t>(std::max(config.bias.rest_window, 1)),
-                                   static_cast<std::int64_t>(lag_s * kNsPerS));
+                                   SToNs(lag_s));
   bytes +=
       Strapdown::MemoryBytes(Strapdown::HistoryCapacity(lag_s, config.integration.onset_margin_s));
   return bytes;

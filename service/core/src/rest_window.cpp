@@ -29,9 +29,9 @@ void RestWindow::HoldSlice(std::size_t begin, std::size_t end) noexcept {
   // Out first, so that the ordered values never exceed the window: those before the new
   // beginning, then those from the new end on.
   for (std::size_t i = begin_; i < std::min(begin, end_); ++i) Release(i);
-  for (std::size_t i = std::max(end, std::max(begin_, begin)); i < end_; ++i) Release(i);
+  for (std::size_t i = std::max(end, begin_); i < end_; ++i) Release(i);
   for (std::size_t i = begin; i < std::min(end, begin_); ++i) Hold(i);
-  for (std::size_t i = std::max(begin, std::max(end_, begin)); i < end; ++i) Hold(i);
+  for (std::size_t i = std::max(begin, end_); i < end; ++i) Hold(i);
   begin_ = begin;
   end_ = end;
 }
@@ -56,12 +56,12 @@ void RestWindow::HoldLagging() noexcept {
 void RestWindow::Push(const ImuSample& sample) noexcept {
   if (samples_.full()) {
     // The oldest leaves: out of the ordered values if they hold it, and every index moves down.
-    if (begin_ == 0 && end_ > 0) {
+    if (begin_ > 0) {
+      --begin_;
+    } else if (end_ > 0) {
       Release(0);
-      ++begin_;
     }
-    begin_ = begin_ > 0 ? begin_ - 1 : 0;
-    end_ = end_ > 0 ? end_ - 1 : 0;
+    if (end_ > 0) --end_;
   }
   samples_.PushBack(sample);
   // The slice is the lagging one between queries, and time only goes on: it moves forward, by

@@ -44,8 +44,9 @@ SortedBlocks::SortedBlocks(std::size_t capacity)
       max_(count_.size(), 0.0),
       block_sum_(count_.size(), 0),
       prefix_(count_.size(), 0) {
+  // Every pool block free, the first on top.
   free_.reserve(count_.size());
-  Clear();
+  for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
 }
 
 std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
@@ -55,21 +56,14 @@ std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
 }
 
 void SortedBlocks::Clear() noexcept {
-  if (free_.size() + blocks_ != count_.size()) {
-    // Not yet set up (construction): every pool block is free.
-    free_.clear();
-    for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
-    std::fill(count_.begin(), count_.end(), 0u);
-    std::fill(block_sum_.begin(), block_sum_.end(), std::int64_t{0});
-  } else {
-    // Only the blocks in use go back: O(N / kBlock) for N values held, not for the capacity (a
-    // rest's end clears a window that may hold far fewer values than it could).
-    for (std::size_t p = blocks_; p-- > 0;) {
-      const std::uint32_t b = order_[p];
-      count_[b] = 0;
-      block_sum_[b] = 0;
-      free_.push_back(b);
-    }
+  // Only the blocks in use go back: O(N / kBlock) for N values held, not for the capacity (a
+  // rest's end clears a window that may hold far fewer values than it could). A free block
+  // holds nothing and sums to 0.
+  for (std::size_t p = blocks_; p-- > 0;) {
+    const std::uint32_t b = order_[p];
+    count_[b] = 0;
+    block_sum_[b] = 0;
+    free_.push_back(b);
   }
   blocks_ = 0;
   size_ = 0;
