@@ -99,9 +99,14 @@ RestWindow::Order RestWindow::Describe(const SortedBlocks& values) noexcept {
     return median - values.Kth(below - 1 - j);
   };
   const std::size_t n_up = n - below;
-  const double mad_upper = KthOfTwo(up, n_up, down, below, n / 2);
-  const double mad =
-      n % 2 == 0 ? 0.5 * (mad_upper + KthOfTwo(up, n_up, down, below, n / 2 - 1)) : mad_upper;
+  double mad;
+  if (n % 2 == 0) {
+    double mad_upper, mad_lower;  // the middle pair of the ordered distances, from one search
+    KthPairOfTwo(up, n_up, down, below, n / 2, &mad_upper, &mad_lower);
+    mad = 0.5 * (mad_upper + mad_lower);
+  } else {
+    mad = KthOfTwo(up, n_up, down, below, n / 2);
+  }
   o.spread = 1.4826 * mad;
   return o;
 }

@@ -9,10 +9,10 @@ namespace {
 
 // The first index in [0, n) whose value is >= v (less(x) false), or n: a binary search whose
 // steps are conditional moves, not branches (random values would mispredict half of them).
-template <class Less>
-std::size_t FirstNotLess(const double* x, std::size_t n, const Less& less) noexcept {
+template <class T, class Less>
+std::size_t FirstNotLess(const T* x, std::size_t n, const Less& less) noexcept {
   if (n == 0) return 0;
-  const double* base = x;
+  const T* base = x;
   std::size_t len = n;
   while (len > 1) {
     const std::size_t half = len / 2;
@@ -44,9 +44,7 @@ SortedBlocks::SortedBlocks(std::size_t capacity)
       max_(count_.size(), 0.0),
       block_sum_(count_.size(), 0),
       prefix_(count_.size(), 0) {
-  // Every pool block free, the first on top.
   free_.reserve(count_.size());
-  for (std::size_t b = count_.size(); b-- > 0;) free_.push_back(static_cast<std::uint32_t>(b));
 }
 
 std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
@@ -56,20 +54,31 @@ std::size_t SortedBlocks::MemoryBytes(std::size_t capacity) {
 }
 
 void SortedBlocks::Clear() noexcept {
-  // Only the blocks in use go back: O(N / kBlock) for N values held, not for the capacity (a
-  // rest's end clears a window that may hold far fewer values than it could). A free block
-  // holds nothing and sums to 0.
-  for (std::size_t p = blocks_; p-- > 0;) {
-    const std::uint32_t b = order_[p];
-    count_[b] = 0;
-    block_sum_[b] = 0;
-    free_.push_back(b);
-  }
+  // O(1): every pool block is fresh again (Acquire sets what a block starts with), so a rest's
+  // end, which clears six windows of up to N values, costs nothing that grows with N.
+  free_.clear();
+  fresh_ = 0;
   blocks_ = 0;
   size_ = 0;
   sum_ = 0;
   sum_sq_ = 0;
   indexed_ = false;
+}
+
+bool SortedBlocks::PoolExhausted() const noexcept {
+  return free_.empty() && fresh_ == count_.size();
+}
+
+std::uint32_t SortedBlocks::Acquire() noexcept {
+  std::uint32_t b;
+  if (free_.empty()) {
+    b = fresh_++;
+  } else {
+    b = free_.back();
+    free_.pop_back();
+  }
+  block_sum_[b] = 0;
+  return b;
 }
 
 void SortedBlocks::Add(std::uint32_t block, double v) noexcept {
@@ -93,10 +102,8 @@ std::size_t SortedBlocks::FindBlock(double v) const noexcept {
 bool SortedBlocks::Insert(double v) noexcept {
   if (std::isnan(v) || size_ >= capacity_) return false;
   if (blocks_ == 0) {
-    const std::uint32_t b = free_.back();
-    free_.pop_back();
-    order_[0] = b;
-    count_[b] = 0;
+    order_[0] = Acquire();
+    count_[0] = 0;
     blocks_ = 1;
     max_[0] = v;
   }
@@ -104,26 +111,26 @@ bool SortedBlocks::Insert(double v) noexcept {
   if (position == blocks_) position = blocks_ - 1;  // above every value: the last block
   const std::uint32_t b = order_[position];
   double* data = Data(b);
-  const std::uint32_t n = count_[b];
+  const std::uint32_t n = count_[position];
   // After equal values (upper bound): the block's order is that of arrival among equals.
   double* at = data + UpperBound(data, n, v);
   std::memmove(at + 1, at, static_cast<std::size_t>(data + n - at) * sizeof(double));
   *at = v;
   Add(b, v);
-  count_[b] = n + 1;
+  count_[position] = n + 1;
   max_[position] = data[n];
   ++size_;
   indexed_ = false;
-  if (count_[b] == kBlock) Split(position);
+  if (n + 1 == kBlock) Split(position);
   return true;
 }
 
 void SortedBlocks::Split(std::size_t position) noexcept {
-  if (free_.empty()) {
+  if (PoolExhausted()) {
     // Merges are lazy (Erase): with every pool block in use, more than 2 N / kBlock + 1 blocks
     // hold N values, so two neighbours fit one block (else each pair would hold kBlock).
     for (std::size_t p = 0; p + 1 < blocks_; ++p) {
-      if (count_[order_[p]] + count_[order_[p + 1]] < kBlock) {
+      if (count_[p] + count_[p + 1] < kBlock) {
         Merge(p);
         if (p < position) --position;
         break;
@@ -132,21 +139,21 @@ void SortedBlocks::Split(std::size_t position) noexcept {
   }
   // A full block gives its upper half to a new block after it.
   const std::uint32_t b = order_[position];
-  const std::uint32_t nb = free_.back();
-  free_.pop_back();
+  const std::uint32_t nb = Acquire();
   const std::uint32_t keep = static_cast<std::uint32_t>(kBlock / 2);
-  const std::uint32_t move = count_[b] - keep;
+  const std::uint32_t move = count_[position] - keep;
   std::memcpy(Data(nb), Data(b) + keep, move * sizeof(double));
   std::int64_t moved = 0;
   for (std::uint32_t i = 0; i < move; ++i) moved += Fixed(Data(nb)[i]);
   block_sum_[b] -= moved;
   block_sum_[nb] = moved;
-  count_[b] = keep;
-  count_[nb] = move;
-  std::memmove(&order_[position + 2], &order_[position + 1],
-               (blocks_ - position - 1) * sizeof(std::uint32_t));
-  std::memmove(&max_[position + 2], &max_[position + 1], (blocks_ - position - 1) * sizeof(double));
+  const std::size_t after = blocks_ - position - 1;
+  std::memmove(&order_[position + 2], &order_[position + 1], after * sizeof(std::uint32_t));
+  std::memmove(&count_[position + 2], &count_[position + 1], after * sizeof(std::uint32_t));
+  std::memmove(&max_[position + 2], &max_[position + 1], after * sizeof(double));
   order_[position + 1] = nb;
+  count_[position] = keep;
+  count_[position + 1] = move;
   max_[position + 1] = max_[position];
   max_[position] = Data(b)[keep - 1];
   ++blocks_;
@@ -154,20 +161,20 @@ void SortedBlocks::Split(std::size_t position) noexcept {
 
 void SortedBlocks::Merge(std::size_t position) noexcept {
   const std::uint32_t a = order_[position], b = order_[position + 1];
-  std::memcpy(Data(a) + count_[a], Data(b), count_[b] * sizeof(double));
-  count_[a] += count_[b];
+  std::memcpy(Data(a) + count_[position], Data(b), count_[position + 1] * sizeof(double));
+  count_[position] += count_[position + 1];
   block_sum_[a] += block_sum_[b];
   max_[position] = max_[position + 1];
-  count_[b] = 0;
   block_sum_[b] = 0;
   RemovePosition(position + 1);
 }
 
 void SortedBlocks::RemovePosition(std::size_t position) noexcept {
   free_.push_back(order_[position]);
-  std::memmove(&order_[position], &order_[position + 1],
-               (blocks_ - position - 1) * sizeof(std::uint32_t));
-  std::memmove(&max_[position], &max_[position + 1], (blocks_ - position - 1) * sizeof(double));
+  const std::size_t after = blocks_ - position - 1;
+  std::memmove(&order_[position], &order_[position + 1], after * sizeof(std::uint32_t));
+  std::memmove(&count_[position], &count_[position + 1], after * sizeof(std::uint32_t));
+  std::memmove(&max_[position], &max_[position + 1], after * sizeof(double));
   --blocks_;
 }
 
@@ -177,26 +184,24 @@ bool SortedBlocks::Erase(double v) noexcept {
   if (position == blocks_) return false;
   const std::uint32_t b = order_[position];
   double* data = Data(b);
-  const std::uint32_t n = count_[b];
+  const std::uint32_t n = count_[position];
   double* at = data + LowerBound(data, n, v);
   if (at == data + n || *at != v) return false;
   Take(b, v);
   std::memmove(at, at + 1, static_cast<std::size_t>(data + n - at - 1) * sizeof(double));
-  count_[b] = n - 1;
+  count_[position] = n - 1;
   --size_;
   indexed_ = false;
-  if (count_[b] == 0) {
+  if (n == 1) {
     RemovePosition(position);
     return true;
   }
   max_[position] = data[n - 2];
   // A block and a neighbour that fit half a block are merged: merging as soon as they fit a
   // whole one would split and merge again at every other change (halves of kBlock / 2).
-  if (position + 1 < blocks_ &&
-      count_[order_[position]] + count_[order_[position + 1]] <= kBlock / 2) {
+  if (position + 1 < blocks_ && count_[position] + count_[position + 1] <= kBlock / 2) {
     Merge(position);
-  } else if (position > 0 &&
-             count_[order_[position - 1]] + count_[order_[position]] <= kBlock / 2) {
+  } else if (position > 0 && count_[position - 1] + count_[position] <= kBlock / 2) {
     Merge(position - 1);
   }
   return true;
@@ -205,7 +210,7 @@ bool SortedBlocks::Erase(double v) noexcept {
 void SortedBlocks::Index() const noexcept {
   std::uint32_t total = 0;
   for (std::size_t p = 0; p < blocks_; ++p) {
-    total += count_[order_[p]];
+    total += count_[p];
     prefix_[p] = total;
   }
   indexed_ = true;
@@ -214,9 +219,11 @@ void SortedBlocks::Index() const noexcept {
 void SortedBlocks::Locate(std::size_t k, std::size_t* position,
                           std::size_t* offset) const noexcept {
   if (!indexed_) Index();
-  const std::size_t p = static_cast<std::size_t>(
-      std::upper_bound(prefix_.begin(), prefix_.begin() + blocks_, static_cast<std::uint32_t>(k)) -
-      prefix_.begin());
+  // The first position whose running count exceeds k (an order statistic's probes jump about
+  // the index: branches would mispredict).
+  const auto rank = static_cast<std::uint32_t>(k);
+  const std::size_t p =
+      FirstNotLess(prefix_.data(), blocks_, [rank](std::uint32_t c) { return c <= rank; });
   *position = p;
   *offset = k - (p > 0 ? prefix_[p - 1] : 0);
 }
@@ -232,7 +239,7 @@ std::size_t SortedBlocks::CountBelow(double v) const noexcept {
   const std::size_t position = FindBlock(v);
   if (position == blocks_) return size_;
   const double* data = Data(order_[position]);
-  const std::size_t within = LowerBound(data, count_[order_[position]], v);
+  const std::size_t within = LowerBound(data, count_[position], v);
   return (position > 0 ? prefix_[position - 1] : 0) + within;
 }
 
@@ -241,12 +248,12 @@ SortedBlocks::RangeSum SortedBlocks::Below(double lo) const noexcept {
   RangeSum r;
   std::size_t p = 0;
   for (; p < blocks_ && max_[p] < lo; ++p) {
-    r.count += count_[order_[p]];
+    r.count += count_[p];
     r.sum += block_sum_[order_[p]];
   }
   if (p == blocks_) return r;
   const double* data = Data(order_[p]);
-  const std::size_t within = LowerBound(data, count_[order_[p]], lo);
+  const std::size_t within = LowerBound(data, count_[p], lo);
   for (std::size_t i = 0; i < within; ++i) r.sum += Fixed(data[i]);
   r.count += within;
   return r;
@@ -257,13 +264,13 @@ SortedBlocks::RangeSum SortedBlocks::Above(double hi) const noexcept {
   RangeSum r;
   std::size_t p = blocks_;
   for (; p > 0 && Data(order_[p - 1])[0] > hi; --p) {
-    r.count += count_[order_[p - 1]];
+    r.count += count_[p - 1];
     r.sum += block_sum_[order_[p - 1]];
   }
   if (p == 0) return r;
   const std::uint32_t b = order_[p - 1];
   const double* data = Data(b);
-  for (std::size_t i = UpperBound(data, count_[b], hi); i < count_[b]; ++i) {
+  for (std::size_t i = UpperBound(data, count_[p - 1], hi); i < count_[p - 1]; ++i) {
     r.sum += Fixed(data[i]);
     ++r.count;
   }

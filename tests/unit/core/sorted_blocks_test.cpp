@@ -154,6 +154,40 @@ TEST(SortedBlocks, RandomInsertionsAndRemovalsMatchASortedCopy) {
   }
 }
 
+// Clear hands every pool block out afresh: a structure cleared while full, with blocks given
+// back and taken again, fills to its capacity once more (the pool's merges included) and orders
+// and sums exactly as a new one.
+TEST(SortedBlocks, AClearedStructureFillsToCapacityAgainAndMatchesASortedCopy) {
+  std::mt19937_64 rng(17);
+  std::uniform_int_distribution<int> level(-300, 300);
+  for (const std::size_t capacity : {64u, 1000u, 4096u}) {
+    SortedBlocks b(capacity);
+    for (int round = 0; round < 4; ++round) {
+      std::deque<double> values;
+      // Up to full, then churn at full (splits that find the pool exhausted merge first).
+      while (values.size() < capacity) {
+        const double v = 0.5 * level(rng);
+        ASSERT_TRUE(b.Insert(v));
+        values.push_back(v);
+      }
+      for (int i = 0; i < 3000; ++i) {
+        const std::size_t at = rng() % values.size();
+        ASSERT_TRUE(b.Erase(values[at]));
+        values.erase(values.begin() + static_cast<std::ptrdiff_t>(at));
+        const double v = round % 2 == 0 ? 0.5 * level(rng) : 1e-3 * i;  // random, or ascending
+        ASSERT_TRUE(b.Insert(v));
+        values.push_back(v);
+      }
+      EXPECT_FALSE(b.Insert(1.0)) << "full at " << capacity;
+      ExpectSameOrder(b, values, rng);
+      b.Clear();
+      EXPECT_TRUE(b.empty());
+      EXPECT_TRUE(b.Sum() == 0);
+      EXPECT_TRUE(b.Within(-1e9, 1e9).count == 0);
+    }
+  }
+}
+
 // Ascending and descending runs put every value into the first or the last block.
 TEST(SortedBlocks, SortedRunsFillAndDrainFromEitherEnd) {
   std::mt19937_64 rng(3);
@@ -205,6 +239,29 @@ TEST(KthOfTwo, IsTheKthOfTheMergedSequences) {
     const auto fc = [&c](std::size_t i) { return c[i]; };
     for (std::size_t k = 0; k < merged.size(); ++k) {
       ASSERT_EQ(KthOfTwo(fa, a.size(), fc, c.size(), k), merged[k]) << trial << " " << k;
+    }
+  }
+}
+
+TEST(KthPairOfTwo, IsTheKthAndTheOneBeforeItOfTheMergedSequences) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> value(0, 8);  // few levels: many ties across a and c
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<double> a(rng() % 12), c(rng() % 12);
+    for (double& x : a) x = value(rng);
+    for (double& x : c) x = value(rng);
+    std::sort(a.begin(), a.end());
+    std::sort(c.begin(), c.end());
+    std::vector<double> merged(a);
+    merged.insert(merged.end(), c.begin(), c.end());
+    std::sort(merged.begin(), merged.end());
+    const auto fa = [&a](std::size_t i) { return a[i]; };
+    const auto fc = [&c](std::size_t i) { return c[i]; };
+    for (std::size_t k = 1; k < merged.size(); ++k) {
+      double kth = -1.0, before = -1.0;
+      KthPairOfTwo(fa, a.size(), fc, c.size(), k, &kth, &before);
+      ASSERT_EQ(kth, merged[k]) << trial << " " << k;
+      ASSERT_EQ(before, merged[k - 1]) << trial << " " << k;
     }
   }
 }

@@ -80,6 +80,10 @@ class SortedBlocks {
   // The first block position whose largest value is >= v (blocks_ when none).
   std::size_t FindBlock(double v) const noexcept;
   void Split(std::size_t position) noexcept;
+  // A pool block for a new position, empty (a given-back one first, else a fresh one); the pool
+  // is exhausted when neither is left.
+  std::uint32_t Acquire() noexcept;
+  bool PoolExhausted() const noexcept;
   // Merges the blocks at position and position + 1 (their sizes fit one block).
   void Merge(std::size_t position) noexcept;
   void RemovePosition(std::size_t position) noexcept;
@@ -96,8 +100,9 @@ class SortedBlocks {
   std::size_t capacity_;
   std::size_t size_ = 0;
   std::vector<double> values_;           // pool: kBlock values per block
-  std::vector<std::uint32_t> count_;     // per pool block: values held
-  std::vector<std::uint32_t> free_;      // pool blocks not in use (a stack)
+  std::vector<std::uint32_t> count_;     // per position: values its block holds
+  std::vector<std::uint32_t> free_;      // pool blocks given back since the last Clear (a stack)
+  std::uint32_t fresh_ = 0;              // pool blocks [fresh_, end) not given out since then
   std::vector<std::uint32_t> order_;     // block positions in value order -> pool block
   std::vector<double> max_;              // per position: the block's largest value
   std::vector<std::int64_t> block_sum_;  // per pool block: the sum of its Fixed values
@@ -107,11 +112,12 @@ class SortedBlocks {
   mutable bool indexed_ = true;
 };
 
-// The k-th smallest (0-based) of the merge of two non-decreasing sequences a(0..na) and
-// b(0..nb), k < na + nb: O(log(na + nb)) calls of a and b.
+// How many of the k + 1 smallest of the merge of two non-decreasing sequences a(0..na) and
+// b(0..nb) come from a, k < na + nb (the rest, k + 1 - i, come from b): O(log(na + nb)) calls of
+// a and b.
 template <class A, class B>
-double KthOfTwo(const A& a, std::size_t na, const B& b, std::size_t nb, std::size_t k) noexcept {
-  // i values come from a and j = k + 1 - i from b among the k + 1 smallest.
+std::size_t SplitOfTwo(const A& a, std::size_t na, const B& b, std::size_t nb,
+                       std::size_t k) noexcept {
   std::size_t lo = k + 1 > nb ? k + 1 - nb : 0;
   std::size_t hi = k + 1 < na ? k + 1 : na;
   while (true) {
@@ -122,11 +128,41 @@ double KthOfTwo(const A& a, std::size_t na, const B& b, std::size_t nb, std::siz
     } else if (i > 0 && j < nb && a(i - 1) > b(j)) {
       hi = i - 1;  // b(j) is: take fewer of a
     } else {
-      if (i == 0) return b(j - 1);
-      if (j == 0) return a(i - 1);
-      const double x = a(i - 1), y = b(j - 1);
-      return x > y ? x : y;
+      return i;
     }
+  }
+}
+
+// The k-th smallest (0-based) of the merge of two non-decreasing sequences, k < na + nb.
+template <class A, class B>
+double KthOfTwo(const A& a, std::size_t na, const B& b, std::size_t nb, std::size_t k) noexcept {
+  const std::size_t i = SplitOfTwo(a, na, b, nb, k);
+  const std::size_t j = k + 1 - i;
+  if (i == 0) return b(j - 1);
+  if (j == 0) return a(i - 1);
+  const double x = a(i - 1), y = b(j - 1);
+  return x > y ? x : y;
+}
+
+// The k-th and the (k - 1)-th smallest of the same merge, 1 <= k < na + nb, for the price of
+// one search: the k + 1 smallest less their largest are the k smallest.
+template <class A, class B>
+void KthPairOfTwo(const A& a, std::size_t na, const B& b, std::size_t nb, std::size_t k,
+                  double* kth, double* before) noexcept {
+  const std::size_t i = SplitOfTwo(a, na, b, nb, k);
+  const std::size_t j = k + 1 - i;
+  // The largest of a's i and b's j values is the k-th; the next one is the largest of what is
+  // left when it is taken away.
+  const bool from_a = j == 0 || (i > 0 && a(i - 1) > b(j - 1));
+  const std::size_t ia = from_a ? i - 1 : i, jb = from_a ? j : j - 1;
+  *kth = from_a ? a(i - 1) : b(j - 1);
+  if (ia == 0) {
+    *before = b(jb - 1);
+  } else if (jb == 0) {
+    *before = a(ia - 1);
+  } else {
+    const double x = a(ia - 1), y = b(jb - 1);
+    *before = x > y ? x : y;
   }
 }
 
