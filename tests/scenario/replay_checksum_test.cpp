@@ -23,7 +23,7 @@ namespace imupos::scenario_test {
 namespace {
 
 constexpr std::uint64_t kExpectedChecksum =
-    0x2f34c9a558ae355dULL;  // the de-drift's ramp over the detection lag, the 4 s tilt low-pass
+    0x23695f47c7db07a3ULL;  // the de-drift's ramp over the detection lag, the 4 s tilt low-pass
 
 class Fnv1a {
  public:

@@ -1,5 +1,6 @@
 #include "imupos/core/attitude.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace imupos::core {
@@ -26,9 +27,49 @@ Eigen::Quaterniond RotationVectorToQuaternion(const Eigen::Vector3d& r) noexcept
   return Eigen::Quaterniond(std::cos(half), axis_sin.x(), axis_sin.y(), axis_sin.z());
 }
 
+double AngleOverSine(double s_squared, double c) noexcept {
+  // atan(x) / x = 1 - x^2/3 + x^4/5 - ...: below x^2 = 0.0025 the terms to x^12 leave out less
+  // than x^14 / 15 < 5e-20, relatively.
+  if (c > 0.0 && s_squared < 0.0025 * c * c) {
+    const double inv_c = 1.0 / c;
+    const double x2 = s_squared * inv_c * inv_c;
+    const double atan_over_x =
+        1.0 -
+        x2 * ((1.0 / 3) -
+              x2 * ((1.0 / 5) -
+                    x2 * ((1.0 / 7) - x2 * ((1.0 / 9) - x2 * ((1.0 / 11) - x2 * (1.0 / 13))))));
+    return atan_over_x * inv_c;  // atan(s / c) / s = (atan(x) / x) / c
+  }
+  const double s = std::sqrt(s_squared);
+  return std::atan2(s, c) / s;
+}
+
+Eigen::Quaterniond RenormalizedNearUnit(const Eigen::Quaterniond& q) noexcept {
+  // |q|^2 = 1 + d: 1 / |q| = 1 - d/2 + 3 d^2/8 - ..., and 3 d^2 / 8 < 4e-17 for |d| < 1e-8
+  // (a product of two unit quaternions is off by a few 1e-16).
+  const double d = q.squaredNorm() - 1.0;
+  if (std::abs(d) < 1e-8) return Eigen::Quaterniond(q.coeffs() * (1.0 - 0.5 * d));
+  return q.normalized();
+}
+
+double HalfChordToAngle(double x) noexcept {
+  // asin(x) / x = 1 + x^2/6 + 3 x^4/40 + 5 x^6/112 + 35 x^8/1152 + 63 x^10/2816 + ...: below
+  // x^2 = 0.0025 the terms to x^12 leave out less than 0.014 x^14 < 1e-20, relatively.
+  if (x < 0.05) {
+    const double x2 = x * x;
+    const double asin_over_x =
+        1.0 + x2 * ((1.0 / 6) +
+                    x2 * ((3.0 / 40) +
+                          x2 * ((5.0 / 112) + x2 * ((35.0 / 1152) +
+                                                    x2 * ((63.0 / 2816) + x2 * (231.0 / 13312))))));
+    return 2.0 * x * asin_over_x;
+  }
+  return 2.0 * std::asin(std::min(x, 1.0));
+}
+
 Eigen::Quaterniond PropagateBodyRate(const Eigen::Quaterniond& q, const Eigen::Vector3d& w,
                                      double dt_s) noexcept {
-  return (q * RotationVectorToQuaternion(w * dt_s)).normalized();
+  return RenormalizedNearUnit(q * RotationVectorToQuaternion(w * dt_s));
 }
 
 Eigen::Quaterniond LevelFromGravity(const Eigen::Vector3d& f_body) noexcept {
@@ -48,10 +89,9 @@ Eigen::Vector3d TiltError(const Eigen::Quaterniond& q_nav_body,
                           const Eigen::Vector3d& f_body) noexcept {
   const Eigen::Vector3d up_nav = (q_nav_body * f_body).normalized();
   const Eigen::Vector3d axis = up_nav.cross(Eigen::Vector3d::UnitZ());
-  const double s = axis.norm();
-  if (s < 1e-15) return Eigen::Vector3d::Zero();
-  const double angle = std::atan2(s, up_nav.z());
-  return axis * (angle / s);
+  const double s_squared = axis.squaredNorm();
+  if (s_squared < 1e-30) return Eigen::Vector3d::Zero();
+  return axis * AngleOverSine(s_squared, up_nav.z());
 }
 
 }  // namespace imupos::core

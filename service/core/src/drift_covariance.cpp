@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imupos/core/attitude.hpp"
+
 namespace imupos::core {
 namespace {
 
@@ -94,8 +96,8 @@ void DriftCovariance::Levelled(const Eigen::Quaterniond& q_nav_body, double gain
 
 void DriftCovariance::Turned(const Eigen::Quaterniond& q) noexcept {
   // |vec| of the relative rotation is sin(angle / 2): the chord is twice it.
-  turned_tilt_ = 2.0 * std::asin(std::min((q * q_levelled_.conjugate()).vec().norm(), 1.0));
-  turned_heading_ = 2.0 * std::asin(std::min((q * q_bias_.conjugate()).vec().norm(), 1.0));
+  turned_tilt_ = HalfChordToAngle((q * q_levelled_.conjugate()).vec().norm());
+  turned_heading_ = HalfChordToAngle((q * q_bias_.conjugate()).vec().norm());
   chord_bias_ = 2.0 * std::min((q * q_offset_.conjugate()).vec().norm(), 1.0);
 }
 

@@ -13,17 +13,23 @@ void PublishedTilt::Update(const Eigen::Vector3d& f_nav_m_s2, const Eigen::Vecto
   if (config_.tilt_lowpass_time_constant_s <= 0.0) return;
   const double k = std::min(1.0, dt_s / config_.tilt_lowpass_time_constant_s);
   g_lowpass_ += k * (f_nav_m_s2 - g_lowpass_);
-  // Toward the rotation that brings the low-passed force back to the rest's up direction.
-  const Eigen::Vector3d up = g_lowpass_.normalized();
-  const Eigen::Vector3d ref = reference_force_nav_m_s2.normalized();
-  const Eigen::Vector3d axis = up.cross(ref);
-  const double sin_angle = axis.norm();
+  // Toward the rotation that brings the low-passed force back to the rest's up direction: the
+  // cross product with the unit reference is |g| sin(angle) along the axis, the dot product
+  // |g| cos(angle), and their ratio is all the angle needs (no normalisation of g).
+  if (reference_force_nav_m_s2 != reference_force_nav_m_s2_) {
+    reference_force_nav_m_s2_ = reference_force_nav_m_s2;  // a rest's: the same over a motion
+    reference_up_nav_ = reference_force_nav_m_s2.normalized();
+  }
+  const Eigen::Vector3d axis = g_lowpass_.cross(reference_up_nav_);
+  const double s_squared = axis.squaredNorm();
   const Eigen::Vector3d target =
-      sin_angle > 1e-15 ? Eigen::Vector3d(axis * (std::atan2(sin_angle, up.dot(ref)) / sin_angle))
-                        : Eigen::Vector3d::Zero();
+      s_squared > 1e-30 * g_lowpass_.squaredNorm()
+          ? Eigen::Vector3d(axis * AngleOverSine(s_squared, g_lowpass_.dot(reference_up_nav_)))
+          : Eigen::Vector3d::Zero();
   Eigen::Vector3d step = target - tilt_corr_;
   const double max_step = MaxTiltDriftRate(w_body_rad_s, evidence) * dt_s;
-  if (step.norm() > max_step) step *= max_step / step.norm();
+  const double step_squared = step.squaredNorm();
+  if (step_squared > max_step * max_step) step *= max_step / std::sqrt(step_squared);
   tilt_corr_ += step;
 }
 

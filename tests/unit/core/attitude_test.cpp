@@ -46,6 +46,40 @@ TEST(Attitude, RotationVectorsGiveTheirExactRotationOnEachSideOfTheSeriesLimit) 
   }
 }
 
+// atan2(s, c) / s and 2 asin(x) by their series below 0.05 and by libm above: the same angles,
+// to the last bits of a double, on each side of the switch and at its ends.
+TEST(Attitude, SmallAngleSeriesGiveTheExactAngleOnEachSideOfTheirLimit) {
+  for (const double angle : {1e-300, 1e-12, 1e-6, 1e-3, 0.02, 0.049958, 0.0499584, 0.04995839,
+                             0.0499584, 0.05, 0.0500001, 0.2, 1.5, 3.0}) {
+    const double s = std::sin(angle), c = std::cos(angle);
+    for (const double scale : {1.0, 9.81, 1e-3}) {  // unnormalised s and c have the same angle
+      const double ss = scale * s, cc = scale * c;
+      const double exact = std::atan2(ss, cc) / ss;
+      EXPECT_NEAR(AngleOverSine(ss * ss, cc), exact, 4e-16 * exact) << angle << " " << scale;
+    }
+  }
+  EXPECT_NEAR(AngleOverSine(0.0, 2.0), 0.5, 1e-16);
+  EXPECT_NEAR(AngleOverSine(1.0, -1.0), 0.75 * kPi, 4e-16);  // beyond a right angle: libm
+  for (const double half : {0.0, 1e-300, 1e-9, 1e-4, 0.03, 0.0499999, 0.05, 0.0500001, 0.4, 0.9}) {
+    const double x = std::sin(half);
+    EXPECT_NEAR(HalfChordToAngle(x), 2.0 * std::asin(x), 4e-16 * std::max(half, 1e-300)) << half;
+  }
+  EXPECT_EQ(HalfChordToAngle(1.0 + 1e-12), kPi);  // a rounding above 1 is a half turn
+}
+
+// Near unit length by the Newton step, farther by the division: unit length either way, and
+// the direction kept.
+TEST(Attitude, RenormalisingGivesAUnitQuaternionOfTheSameDirection) {
+  const Eigen::Vector4d dir = Eigen::Vector4d(0.7, -0.1, 0.3, 0.64).normalized();
+  for (const double stretch :
+       {1.0, 1.0 + 1e-16, 1.0 - 3e-16, 1.0 + 4e-9, 1.0 - 4e-9, 1.0 + 1e-8, 1.0 + 1e-3, 0.5, 7.0}) {
+    const Eigen::Quaterniond q(Eigen::Vector4d(stretch * dir));
+    const Eigen::Quaterniond u = RenormalizedNearUnit(q);
+    EXPECT_NEAR(u.norm(), 1.0, 3e-16) << stretch;
+    EXPECT_NEAR((u.coeffs() - dir).norm(), 0.0, 4e-16) << stretch;
+  }
+}
+
 TEST(Attitude, LargeRotationsAreNotSmallAngleIntegrated) {
   // Half a turn about x then half about y is not a turn about (x+y): a single-integrated
   // angle vector would say so.

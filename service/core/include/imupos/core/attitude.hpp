@@ -9,6 +9,21 @@ namespace imupos::core {
 // exp of a rotation vector (rad) as a unit quaternion; exact for any angle.
 Eigen::Quaterniond RotationVectorToQuaternion(const Eigen::Vector3d& rotation_rad) noexcept;
 
+// The angle whose sine and cosine are proportional to s >= 0 and c, over s: atan2(s, c) / s,
+// given s^2 (and 1 / c at s = 0). It scales a cross product of two vectors of the same length
+// (|cross|^2 = s^2, dot = c) into the rotation vector between them. Small angles (s / c < 0.05)
+// take a series exact to double precision, with neither atan2 nor the square root.
+double AngleOverSine(double s_squared, double c) noexcept;
+
+// q / |q|. Near unit length (|q|^2 within 1e-8 of 1: a product of unit quaternions) by one
+// Newton step of 1 / sqrt, exact to double precision there, without the square root and the
+// division; farther from it, by them.
+Eigen::Quaterniond RenormalizedNearUnit(const Eigen::Quaterniond& q) noexcept;
+
+// 2 asin(min(x, 1)) for x >= 0: the angle of a rotation whose quaternion's vector part has norm
+// x. Small x (< 0.05) take a series exact to double precision, without asin.
+double HalfChordToAngle(double x) noexcept;
+
 // Propagates q_nav_body by a body rate held over dt: q * exp(w dt).
 Eigen::Quaterniond PropagateBodyRate(const Eigen::Quaterniond& q_nav_body,
                                      const Eigen::Vector3d& gyro_rad_s, double dt_s) noexcept;

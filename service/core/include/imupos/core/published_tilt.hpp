@@ -58,6 +58,9 @@ class PublishedTilt {
   AttitudeConfig config_;
   Eigen::Vector3d g_lowpass_ = Eigen::Vector3d::Zero();  // the published tilt's reference
   Eigen::Vector3d tilt_corr_ = Eigen::Vector3d::Zero();  // rotation vector, nav (rad)
+  // The last reference force Update was given, and its direction (computed once per reference).
+  Eigen::Vector3d reference_force_nav_m_s2_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d reference_up_nav_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace imupos::core
