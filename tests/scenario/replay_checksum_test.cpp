@@ -23,7 +23,7 @@ namespace imupos::scenario_test {
 namespace {
 
 constexpr std::uint64_t kExpectedChecksum =
-    0x23695f47c7db07a3ULL;  // the de-drift's ramp over the detection lag, the 4 s tilt low-pass
+    0x50fc1d2360fd62b7ULL;  // the de-drift's ramp over the detection lag, the 4 s tilt low-pass
 
 class Fnv1a {
  public:

@@ -87,11 +87,13 @@ Eigen::Quaterniond LevelFromGravity(const Eigen::Vector3d& f_body) noexcept {
 
 Eigen::Vector3d TiltError(const Eigen::Quaterniond& q_nav_body,
                           const Eigen::Vector3d& f_body) noexcept {
-  const Eigen::Vector3d up_nav = (q_nav_body * f_body).normalized();
-  const Eigen::Vector3d axis = up_nav.cross(Eigen::Vector3d::UnitZ());
+  // The force in nav, unnormalised: its cross and dot products with nav z are |f| sin and
+  // |f| cos of the tilt, and their ratio is all the angle needs.
+  const Eigen::Vector3d f_nav = q_nav_body * f_body;
+  const Eigen::Vector3d axis(f_nav.y(), -f_nav.x(), 0.0);  // f_nav x nav z
   const double s_squared = axis.squaredNorm();
-  if (s_squared < 1e-30) return Eigen::Vector3d::Zero();
-  return axis * AngleOverSine(s_squared, up_nav.z());
+  if (!(s_squared > 1e-30 * f_nav.squaredNorm())) return Eigen::Vector3d::Zero();
+  return axis * AngleOverSine(s_squared, f_nav.z());
 }
 
 }  // namespace imupos::core

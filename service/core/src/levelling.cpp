@@ -41,7 +41,7 @@ Eigen::Quaterniond Levelling::Relevel(const Eigen::Quaterniond& q_nav_body,
                                       double rest_age_s) const noexcept {
   const Eigen::Vector3d e = TiltError(q_nav_body, f_body_m_s2);
   const double k = RelevelGain(dt_s, rest_age_s);
-  return (RotationVectorToQuaternion(k * e) * q_nav_body).normalized();
+  return RenormalizedNearUnit(RotationVectorToQuaternion(k * e) * q_nav_body);
 }
 
 void Levelling::EnterRest(const Eigen::Quaterniond& q_at_stop, double unlevelled_s) noexcept {

@@ -1,5 +1,7 @@
 #include "imupos/core/mount.hpp"
 
+#include "imupos/core/attitude.hpp"
+
 namespace imupos::core {
 namespace {
 
@@ -21,7 +23,7 @@ void Mount::Apply(PoseEstimate* pose) const noexcept {
   pose->p_nav_m += r_nav_imu * lever_imu_m_;
   pose->v_nav_m_s += r_nav_imu * pose->w_body_rad_s.cross(lever_imu_m_);
   pose->w_body_rad_s = q_imu_body_.conjugate() * pose->w_body_rad_s;
-  pose->q_nav_body = (pose->q_nav_body * q_imu_body_).normalized();
+  pose->q_nav_body = RenormalizedNearUnit(pose->q_nav_body * q_imu_body_);
   if (pose->valid) {
     // An attitude error e moves the body's origin by e x (R lever): on each axis at most
     // |lever| times the other two axes' errors.

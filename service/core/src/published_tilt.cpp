@@ -35,7 +35,7 @@ void PublishedTilt::Update(const Eigen::Vector3d& f_nav_m_s2, const Eigen::Vecto
 
 Eigen::Quaterniond PublishedTilt::Apply(const Eigen::Quaterniond& q_nav_body) const noexcept {
   if (config_.tilt_lowpass_time_constant_s > 0.0 && g_lowpass_.squaredNorm() > 0.0) {
-    return (RotationVectorToQuaternion(tilt_corr_) * q_nav_body).normalized();
+    return RenormalizedNearUnit(RotationVectorToQuaternion(tilt_corr_) * q_nav_body);
   }
   return q_nav_body;
 }

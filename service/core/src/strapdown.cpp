@@ -27,7 +27,7 @@ StrapdownStep Strapdown::Integrate(const ImuSample& s, double dt_s,
   const Eigen::Vector3d w_mid = s.gyro_rad_s - model.gyro_bias_rad_s;
   q_ = PropagateBodyRate(q_, w_mid, dt_s);
   if (model.drift_rate_nav_rad_s.squaredNorm() > 0.0) {
-    q_ = (RotationVectorToQuaternion(model.drift_rate_nav_rad_s * dt_s) * q_).normalized();
+    q_ = RenormalizedNearUnit(RotationVectorToQuaternion(model.drift_rate_nav_rad_s * dt_s) * q_);
   }
   const Eigen::Vector3d f_nav = q_ * s.accel_m_s2;
   const Eigen::Vector3d a = f_nav - model.reference_force_nav_m_s2;
