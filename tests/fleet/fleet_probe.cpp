@@ -4,7 +4,8 @@
 //                   of N members (its poses_published grew on one status only over the last
 //                   --window s) and print "SETTLED ..." with the devices per member
 //   steady S        after one --window, for S s every device served by exactly one member, none
-//                   missing: "STEADY ..."
+//                   missing: "STEADY ...", after an "UNSERVED ..." and an "UNSERVED_END ..." line
+//                   per device found unserved (what the observer knew of it then and at the end)
 //   stop ID S       member ID is being stopped now: wait at most S s until each of its devices
 //                   is served by another member and its poses reach this client from that one,
 //                   and print "TAKEOVER ..." with the times (from now) and the overlap
@@ -42,6 +43,10 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double Now() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+// Wall time, to match the services' log lines.
+double WallNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 using Prefix = std::array<unsigned char, 12>;
 Prefix PrefixOf(const fdds::InstanceHandle_t& handle) {
@@ -65,6 +70,10 @@ struct Seen {
   std::map<std::string, std::map<std::string, double>> pose_at;
   std::uint64_t poses_unattributed = 0;
   std::map<std::string, imupos::dds::ServiceStatus> last_status;  // devices left out
+  // member -> when its last status arrived, and the longest gap between two of its statuses
+  // since the gaps were last cleared (probe clock)
+  std::map<std::string, double> status_at;
+  std::map<std::string, double> status_gap;
 };
 
 class StatusListener : public fdds::DataReaderListener {
@@ -83,6 +92,12 @@ class StatusListener : public fdds::DataReaderListener {
       imupos::dds::ServiceStatus& last = seen_->last_status[status.service_id];
       last = status;
       last.devices.clear();
+      const auto at = seen_->status_at.find(status.service_id);
+      if (at != seen_->status_at.end()) {
+        double& gap = seen_->status_gap[status.service_id];
+        gap = std::max(gap, now - at->second);
+      }
+      seen_->status_at[status.service_id] = now;
       for (const imupos::dds::DeviceStatus& d : status.devices) {
         Seen::Serving& s = seen_->serving[d.device_id][status.service_id];
         if (d.poses_published > s.published || (d.poses_published > 0 && s.grew_at < 0)) {
@@ -199,6 +214,31 @@ bool Settle(Seen& seen, const Args& args, double timeout_s, std::size_t members)
   return false;
 }
 
+// What the observer knows of a device no member is seen serving, for a failure to explain
+// itself: per member, its last poses_published, when it last grew and when its last pose reached
+// this client; per member, the age of its last status and what it said of the fleet.
+std::string Explain(Seen& seen, const std::string& device, double now) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(2);
+  o << device << " wall=" << WallNow();
+  for (const auto& [service, s] : seen.serving[device]) {
+    o << " " << service << ":published=" << s.published
+      << ",grew_ago=" << (s.grew_at < 0 ? -1.0 : now - s.grew_at);
+  }
+  for (const auto& [service, at] : seen.pose_at[device]) {
+    o << " " << service << ":pose_ago=" << now - at;
+  }
+  for (const auto& [service, st] : seen.last_status) {
+    o << " status[" << service << " ago=" << now - seen.status_at[service]
+      << " gap_max=" << seen.status_gap[service] << " members=" << st.fleet_members
+      << " owned=" << st.fleet_buckets_owned << " changes=" << st.fleet_membership_changes
+      << " adopted=" << st.fleet_devices_adopted << " handed_off=" << st.fleet_devices_handed_off
+      << " active=" << st.devices_active << "]";
+  }
+  return o.str();
+}
+
 bool Steady(Seen& seen, const Args& args, double duration_s) {
   // What grew before the window says nothing of now (an overlap just ended).
   std::this_thread::sleep_for(std::chrono::duration<double>(args.window_s));
@@ -207,10 +247,24 @@ bool Steady(Seen& seen, const Args& args, double duration_s) {
   std::size_t worst_missing = 0;
   std::size_t worst_client_missing = 0;
   Census last;
+  std::map<std::string, std::string> unserved;  // device -> Explain when first seen unserved
+  {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    seen.status_gap.clear();
+  }
   while (Now() - start < duration_s) {
     {
       std::lock_guard<std::mutex> lock(seen.mutex);
-      last = Count(seen, args, Now());
+      const double now = Now();
+      last = Count(seen, args, now);
+      if (last.missing > 0) {
+        const auto servers = Servers(seen, now, args.window_s);
+        for (const auto& [device, by_service] : seen.serving) {
+          if (servers.count(device) == 0 && unserved.count(device) == 0) {
+            unserved[device] = Explain(seen, device, now);
+          }
+        }
+      }
       worst_twice = std::max(worst_twice, last.served_twice);
       worst_missing = std::max(worst_missing, last.missing);
       worst_client_missing = std::max(worst_client_missing, last.client_missing);
@@ -218,6 +272,13 @@ bool Steady(Seen& seen, const Args& args, double duration_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   const bool ok = worst_twice == 0 && worst_missing == 0;
+  {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    for (const auto& [device, text] : unserved) {
+      std::printf("UNSERVED %s\nUNSERVED_END %s\n", text.c_str(),
+                  Explain(seen, device, Now()).c_str());
+    }
+  }
   std::printf(
       "STEADY %s seconds=%.1f worst_twice=%zu worst_missing=%zu worst_client_missing=%zu %s\n",
       ok ? "ok" : "FAILED", duration_s, worst_twice, worst_missing, worst_client_missing,

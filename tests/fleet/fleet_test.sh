@@ -8,8 +8,9 @@
 # the lease. Needs root and ip netns: exits 77 (skipped) where namespaces cannot be made.
 # Nothing is routed off the host: the namespaces have no link to the host's network, and every
 # address is in 10.213.19.0/24. Everything made is removed on exit, also on failure.
-# Figures go to stdout as the observer's lines (SETTLED, STEADY, TAKEOVER); FLEET_FIGURES=FILE
-# appends them to FILE too.
+# Figures go to stdout as the observer's lines (SETTLED, STEADY, TAKEOVER) and each host's UDP
+# datagrams dropped by a full receive buffer (UDP_RCVBUF_DROPS; over time in udp.log);
+# FLEET_FIGURES=FILE appends them to FILE too.
 set -euo pipefail
 : "${BUILD_DIR:?}" "${IMUPOS_SOURCE_DIR:?}" "${WORK_DIR:?}"
 
@@ -107,6 +108,22 @@ start_member() {  # $1 a|b|c
 }
 for m in "${members[@]}"; do start_member "$m" 1; done
 
+# Each host's UDP datagrams dropped because its socket's receive buffer was full (the kernel's
+# Udp RcvbufErrors), twice a second with the wall time, to udp.log: a member that falls behind
+# its input shows here before it shows as devices unserved.
+udp_drops() {  # $1 namespace
+  ip netns exec "$1" awk '/^Udp:/ { if (++n == 2) print $6 }' /proc/net/snmp 2>/dev/null || echo "?"
+}
+(
+  while :; do
+    line="$(date -u +%H:%M:%S.%N | cut -c1-12)"
+    for m in "${members[@]}"; do line="$line fleet-$m=$(udp_drops "$tag-$m")"; done
+    echo "$line dev=$(udp_drops "$ns_dev")"
+    sleep 0.5
+  done
+) >"$work/udp.log" 2>/dev/null &
+pids+=($!)
+
 mkfifo "$work/probe.in"
 ip netns exec "$ns_dev" env ROS_DISCOVERY_SERVER="$server" \
   "$BUILD_DIR/tests/fleet/imupos_fleet_probe" --domain "$domain" --dds-profile network_udp \
@@ -184,6 +201,11 @@ ask "" "TAKEOVER" 20 | sed 's/^/SIGKILL /' | tee -a "$work/figures"
 ask "steady 3" "STEADY" 12 | tee -a "$work/figures"
 ask "quit" "DONE" 10 | tee -a "$work/figures"
 grep "^MEMBER" "$work/probe.out" | tee -a "$work/figures"
+
+# The receive-buffer drops over the whole run, per host (udp.log has them over time).
+drops="UDP_RCVBUF_DROPS"
+for m in "${members[@]}"; do drops="$drops fleet-$m=$(udp_drops "$tag-$m")"; done
+echo "$drops devices_host=$(udp_drops "$ns_dev")" | tee -a "$work/figures"
 
 [ -n "${FLEET_FIGURES:-}" ] && cat "$work/figures" >>"$FLEET_FIGURES"
 if grep -q "FAILED" "$work/figures"; then fail "a check failed: $(grep FAILED "$work/figures")"; fi
