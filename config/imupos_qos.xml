@@ -32,6 +32,12 @@
       interface allow-list keeps every socket on the loopback interface, and discovery probes
       the first 32 participants of the domain on 127.0.0.1 (unicast initial peers; Fast DDS's
       default of 4 would leave a fifth process of one domain undiscovered).
+      Every UDP socket asks for a 4 MiB receive buffer (Linux caps it at net.core.rmem_max): a
+      fleet member reads every reading of every device, and the fleet test's 300 devices in
+      batches of 10 arrive as 300 datagrams every 0.2 s at once, 0.34 MB (more as the kernel
+      counts it); the OS default (212 992 bytes) holds less than one such burst, so a receive
+      thread kept off the CPU for a few milliseconds lost the burst's last datagrams
+      (docs/scaling.md, the test).
     -->
     <transport_descriptors>
       <transport_descriptor>
@@ -43,10 +49,12 @@
       <transport_descriptor>
         <transport_id>imupos_udp</transport_id>
         <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>imupos_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>

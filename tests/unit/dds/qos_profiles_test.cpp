@@ -129,6 +129,28 @@ TEST(QosProfiles, LoopbackProfilesReachOnlyThisHost) {
   }
 }
 
+// A fleet member reads every reading of every device (each filters on its side): the fleet
+// test's 300 devices in batches of 10 arrive as 300 datagrams per member every 0.2 s, all at
+// once, 0.34 MB (more as the kernel counts it). The OS default (212 992 bytes here) holds less
+// than one such burst: a receive thread kept off the CPU for a few milliseconds lost the burst's
+// last datagrams (the 3-namespace test's devices unserved for seconds). Every UDP socket asks for
+// 4 MiB, several bursts; Linux caps the request at net.core.rmem_max.
+TEST(QosProfiles, UdpSocketsHoldSeveralBurstsOfAFleetMembersInput) {
+  for (const char* name :
+       {kDdsProfileNetwork, kDdsProfileNetworkUdp, kDdsProfileLoopback, kDdsProfileLoopbackUdp}) {
+    SCOPED_TRACE(name);
+    const fdds::DomainParticipantQos qos = ParticipantQos(name);
+    bool udp = false;
+    for (const auto& d : qos.transport().user_transports) {
+      if (auto descriptor = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(d)) {
+        udp = true;
+        EXPECT_GE(descriptor->receiveBufferSize, 4u * 1024 * 1024);
+      }
+    }
+    EXPECT_TRUE(udp);
+  }
+}
+
 // Hot standby: the outputs a second service may also write are EXCLUSIVE on both sides with a
 // finite MANUAL_BY_TOPIC lease (AUTOMATIC is kept alive by any live participant in Fast DDS 2.9:
 // a killed owner would never be passed over), the readers' lease no shorter than the writers'
