@@ -169,6 +169,9 @@
       old readings are useless to a late joiner. KEEP_LAST 256 per device (about 0.25 s at 1 kHz):
       the writer never blocks on a slow reader; it overwrites its oldest reading instead, which the
       reader then reports as lost. SYNCHRONOUS publishing: write() sends at once (lowest latency).
+      Heartbeat every 0.1 s: a reader asks for a lost reading again only when the writer's
+      heartbeat comes, and at Fast DDS's default period (3 s) one lost datagram left its device
+      without readings for 2 to 3 s (the fleet test's window is 1.5 s).
     -->
     <data_writer profile_name="imupos_imu_writer">
       <topic>
@@ -186,6 +189,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <!--
       The service's reader: it takes every reading in its listener at once, so the depth only
@@ -228,6 +234,9 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="imupos_imu_batch_reader">
       <topic>

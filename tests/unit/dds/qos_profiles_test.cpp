@@ -151,6 +151,23 @@ TEST(QosProfiles, UdpSocketsHoldSeveralBurstsOfAFleetMembersInput) {
   }
 }
 
+// A reading lost on the way is resent when the reader answers the writer's heartbeat: at Fast
+// DDS's default period (3 s) one lost datagram left its device without readings for 2 to 3 s,
+// more than the fleet test's 1.5 s window (measured there with 0.1 % of the members' datagrams
+// dropped on purpose). A heartbeat every tenth of a second bounds the hole near that.
+TEST(QosProfiles, ALostReadingIsAskedForAgainWithinATenthOfASecond) {
+  namespace xml = eprosima::fastrtps::xmlparser;
+  LoadQosProfiles(ShippedFile());
+  for (const char* profile : {kProfileImuWriter, kProfileImuBatchWriter}) {
+    SCOPED_TRACE(profile);
+    eprosima::fastrtps::PublisherAttributes writer;
+    ASSERT_EQ(xml::XMLProfileManager::fillPublisherAttributes(profile, writer),
+              xml::XMLP_ret::XML_OK);
+    EXPECT_EQ(writer.qos.m_reliability.kind, fdds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_LE(writer.times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 100000000));
+  }
+}
+
 // Hot standby: the outputs a second service may also write are EXCLUSIVE on both sides with a
 // finite MANUAL_BY_TOPIC lease (AUTOMATIC is kept alive by any live participant in Fast DDS 2.9:
 // a killed owner would never be passed over), the readers' lease no shorter than the writers'
