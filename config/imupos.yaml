@@ -499,6 +499,15 @@ service:
   # Unit: us. Range: [0, 10000].
   worker_spin_us: 0
 
+  # When the worker is idle (between passes, nothing queued or in its hands), a reading of a device
+  # already held is stepped on the DDS receive thread that brought it and its pose written from
+  # there: no thread hand-off, so no wake-up on the way (lower latency for a few devices). Whenever
+  # the worker is busy, and for a new device, a reading is queued as without it, so under load
+  # nothing changes. false: every reading goes through the hand-over queue.
+  # docs/performance.md, "Stepping on the receive thread": measured against the hand-off.
+  # Range: true | false.
+  step_on_receive: false
+
   # Largest number of devices served at once, each with its own estimator.
   # Unit: devices. Range: [1, 100000].
   max_devices: 64

@@ -213,6 +213,7 @@ std::string ToJson(const dds::ServiceStatus& s) {
   o.Field("fleet_membership_changes", s.fleet_membership_changes);
   o.Field("fleet_devices_adopted", s.fleet_devices_adopted);
   o.Field("fleet_devices_handed_off", s.fleet_devices_handed_off);
+  o.Field("samples_stepped_on_receive", s.samples_stepped_on_receive);
   o.Raw("devices") << '[';
   for (std::size_t i = 0; i < s.devices.size(); ++i) {
     if (i > 0) out << ',';

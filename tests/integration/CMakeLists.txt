@@ -80,6 +80,7 @@ imupos_integration_tests_of(imupos_integration_tests
     BadConfigurationStopsStartup
     DevicesBeyondMaximumRefusedAndSilentOnesReleased
     UdpOnlyProfileGivesTheSameOutputs
+    ReadingsSteppedOnTheReceiveThreadGiveExactlyTheQueuedOutputs
     EveryDdsSocketStaysOnLoopback
     LoopbackGuardNamesTheNetworkProfilesSockets
     WorkerAllocatesNothingPerSampleOnceWarm

@@ -1227,6 +1227,42 @@ TEST_F(ServiceTest, UdpOnlyProfileGivesTheSameOutputs) {
   EXPECT_EQ(service_->Wait(seconds(10)), 0);
 }
 
+// service.step_on_receive: readings stepped on the receive thread while the worker is idle, and
+// queued while it is busy, give every device exactly the offline outputs in order (single
+// readings and batches from two processes at once), and the status counts those stepped so.
+TEST_F(ServiceTest, ReadingsSteppedOnTheReceiveThreadGiveExactlyTheQueuedOutputs) {
+  ASSERT_NO_FATAL_FAILURE(StartService(29, "  step_on_receive: true\n"));
+  const std::vector<StreamSpec> single = {Device("rx0", 40, 0.5, 0.0), Device("rx1", 41, 0.0, 1.0)};
+  const std::vector<StreamSpec> batched = {Device("rx2", 42, -0.5, 0.5),
+                                           Device("rx3", 43, 1.0, -1.0)};
+  ChildProcess& a = StartPublisher(single, {"--pace", "2"});
+  ChildProcess& b = StartPublisher(batched, {"--pace", "2", "--batch", "8"});
+  ASSERT_EQ(a.Wait(seconds(60)), 0) << a.Log();
+  ASSERT_EQ(b.Wait(seconds(60)), 0) << b.Log();
+  std::uint64_t readings_total = 0;
+  for (const auto* group : {&single, &batched}) {
+    for (const auto& spec : *group) {
+      const auto readings = BuildStream(spec);
+      readings_total += readings.size();
+      ASSERT_NO_FATAL_FAILURE(WaitProcessed(spec.device_id, readings.size()));
+      const Expected e = ComputeExpected(spec.device_id, readings, config_);
+      ASSERT_NO_FATAL_FAILURE(ExpectOutputs(spec.device_id, e));
+      ExpectCounters(spec.device_id, e.counters);
+    }
+  }
+  // The counts of a status after the last reading was processed.
+  ASSERT_TRUE(WaitUntil([&] { return collector().LastStatus().received_total() == readings_total; },
+                        seconds(10)));
+  const msg::ServiceStatus status = collector().LastStatus();
+  EXPECT_EQ(status.seq_missing_total(), 0u);
+  EXPECT_EQ(status.samples_queue_overflow(), 0u);
+  EXPECT_GT(status.samples_stepped_on_receive(), 0u) << "the worker was idle between readings";
+  EXPECT_LE(status.samples_stepped_on_receive(), readings_total);
+  std::cout << "step_on_receive: " << status.samples_stepped_on_receive() << " of "
+            << readings_total << " readings stepped on the receive thread\n";
+  StopServiceAndCheckClean();
+}
+
 // The loopback guard's direct check: while readings and poses flow, the service, a publisher and
 // this test's own subscriber each hold UDP sockets, every one bound to a loopback address, and no
 // multicast group has been joined off loopback since the test began. (guard.report judges the

@@ -515,6 +515,13 @@ std::vector<Entry> MakeEntries() {
           "latency), at the cost of a core busy for up to this long after each pass. It helps only "
           "when it covers the gap between readings (1000 at 1 kHz: docs/performance.md); a "
           "shorter spin runs out and takes CPU from the DDS threads. 0: it sleeps at once."),
+      Bool("service.step_on_receive", kService, &ServiceConfig::step_on_receive,
+           "When the worker is idle (between passes, nothing queued or in its hands), a reading of "
+           "a device already held is stepped on the DDS receive thread that brought it and its "
+           "pose written from there: no thread hand-off, so no wake-up on the way (lower latency "
+           "for a few devices). Whenever the worker is busy, and for a new device, a reading is "
+           "queued as without it, so under load nothing changes. false: every reading goes through "
+           "the hand-over queue."),
       Integer("service.max_devices", kService, &ServiceConfig::max_devices, Between(1, 100000),
               "devices", "Largest number of devices served at once, each with its own estimator."),
       Real("service.device_memory_mb", kService, &ServiceConfig::device_memory_mb,

@@ -355,6 +355,7 @@ void ToMsg(const ServiceStatus& status, msg::ServiceStatus* out) {
   out->fleet_membership_changes(status.fleet_membership_changes);
   out->fleet_devices_adopted(status.fleet_devices_adopted);
   out->fleet_devices_handed_off(status.fleet_devices_handed_off);
+  out->samples_stepped_on_receive(status.samples_stepped_on_receive);
   const std::size_t n = std::min(status.devices.size(), kMaxStatusDevices);
   out->devices().resize(n);
   for (std::size_t i = 0; i < n; ++i) ToMsg(status.devices[i], &out->devices()[i]);
@@ -402,6 +403,7 @@ ServiceStatus FromMsg(const msg::ServiceStatus& status) {
   out.fleet_membership_changes = status.fleet_membership_changes();
   out.fleet_devices_adopted = status.fleet_devices_adopted();
   out.fleet_devices_handed_off = status.fleet_devices_handed_off();
+  out.samples_stepped_on_receive = status.samples_stepped_on_receive();
   out.devices.reserve(status.devices().size());
   for (const msg::DeviceStatus& d : status.devices()) out.devices.push_back(FromMsg(d));
   return out;

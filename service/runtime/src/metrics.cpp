@@ -84,6 +84,7 @@ class MetricsExporter::Collector : public prometheus::Collectable {
         {"messages_malformed", static_cast<double>(s.messages_malformed)},
         {"samples_queue_overflow", static_cast<double>(s.samples_queue_overflow)},
         {"samples_queue_share_dropped", static_cast<double>(s.samples_queue_share_dropped)},
+        {"samples_stepped_on_receive", static_cast<double>(s.samples_stepped_on_receive)},
         {"dds_samples_lost", static_cast<double>(s.dds_samples_lost)},
         {"dds_samples_rejected", static_cast<double>(s.dds_samples_rejected)},
         {"received", static_cast<double>(s.received_total)},

@@ -48,6 +48,9 @@ bool SampleQueue::Admit(QueuedSample& entry) noexcept {
 }
 
 std::size_t SampleQueue::PushMany(const QueuedSample* entries, std::size_t count) noexcept {
+  if (ReceiveStepper* stepper = stepper_.load(std::memory_order_acquire)) {
+    if (count > 0 && stepper->TryStep(entries, count)) return 0;
+  }
   std::size_t dropped = 0;
   bool was_empty = false;
   {
@@ -97,6 +100,7 @@ std::size_t SampleQueue::PopUntil(std::vector<QueuedSample>* out,
     if (!entry.writer_gone && --buckets_[entry.bucket].queued == 0) --active_buckets_;
   }
   depth_.store(ring_.size(), std::memory_order_relaxed);
+  in_flight_ += n;
   // Drops not handed over with a later reading (the device sent none since: the end of a burst)
   // go out on their own, so that every drop counts on its device.
   std::size_t k = n;
@@ -112,8 +116,23 @@ std::size_t SampleQueue::PopUntil(std::vector<QueuedSample>* out,
     entry.drops_only = true;
     entry.dropped_before = bucket.pending_drops;
     bucket.pending_drops = 0;
+    ++in_flight_;
   }
   return k;
+}
+
+bool SampleQueue::Quiet() noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!ring_.empty() || in_flight_ > 0) return false;
+  for (const std::uint32_t b : pending_) {
+    if (buckets_[b].pending_drops > 0) return false;
+  }
+  return true;
+}
+
+void SampleQueue::Finished(std::size_t count) noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  in_flight_ -= std::min(count, in_flight_);
 }
 
 void SampleQueue::Wake() {

@@ -120,7 +120,8 @@ Worker::Worker(const config::Config& config, const ServiceOptions& options, Samp
       health_(config.health),
       metrics_(metrics),
       timing_(start_ns_),
-      fleet_(fleet) {
+      fleet_(fleet),
+      step_on_receive_(config.service.step_on_receive) {
   status_.service_id = options.service_id;
   status_.timing.write_max_topic.reserve(31);  // the longest topic name the message holds
   reply_msg_.service_id(options.service_id.substr(0, 31));
@@ -135,19 +136,28 @@ Worker::~Worker() = default;
 void Worker::Run(const std::atomic<bool>& stop) {
   // Named, so that tools (top -H, the tests' allocation probe) can tell it from Fast DDS's.
   pthread_setname_np(pthread_self(), "imupos-worker");
+  std::unique_lock<std::mutex> pass(pass_mutex_);
   PublishStatus(SteadyNs());
   auto next_housekeeping = SteadyClock::now();
   auto next_liveliness = SteadyClock::now();
   std::int64_t next_status_ns = SteadyNs() + status_period_ns_;
+  if (step_on_receive_) {
+    receive_open_ = true;
+    queue_->SetReceiveStepper(this);
+  }
   while (!stop.load()) {
+    // The wait is outside the pass: a receive thread may step readings meanwhile (TryStep).
+    pass.unlock();
     const std::size_t n =
         queue_->PopUntil(&pop_buffer_, std::min(next_housekeeping, next_liveliness), spin_);
+    pass.lock();
     pop_ns_ = SteadyNs();
     for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
+    queue_->Finished(n);
     if (commands_ != nullptr && commands_->pending()) HandleCommands();
     FlushPoseBatches();
     // After the flush: a reading's outputs are written once its batch went out.
-    if (metrics_ != nullptr && n > 0) ObserveLatency(n);
+    if (metrics_ != nullptr && n > 0) ObserveLatency(pop_buffer_.data(), n);
     health_.MaybeBeat(BoottimeNs());
     const auto now = SteadyClock::now();
     if (now >= next_liveliness) {
@@ -166,6 +176,10 @@ void Worker::Run(const std::atomic<bool>& stop) {
     // The whole pass, from the pop to the next: what the readings queued behind it waited.
     timing_.ObservePass(SteadyNs() - pop_ns_);
   }
+  // From here on every reading goes through the queue (a receive thread that loaded the stepper
+  // before this finds receive_open_ false).
+  receive_open_ = false;
+  queue_->SetReceiveStepper(nullptr);
   Drain();
   if (saver_ != nullptr) {  // every device's last state, whatever the period
     const std::int64_t now_ns = SteadyNs();
@@ -176,12 +190,34 @@ void Worker::Run(const std::atomic<bool>& stop) {
   PublishStatus(SteadyNs());
 }
 
+bool Worker::TryStep(const QueuedSample* entries, std::size_t count) {
+  // The worker's pass holds the mutex: try, never wait (a receive thread must not stall).
+  std::unique_lock<std::mutex> pass(pass_mutex_, std::try_to_lock);
+  if (!pass.owns_lock() || !receive_open_) return false;
+  // A new device is the worker's to create (its estimator, a saved state read from disk): not on
+  // a receive thread.
+  for (std::size_t i = 0; i < count; ++i) {
+    const QueuedSample& e = entries[i];
+    std::size_t slot = 0;
+    if (!e.writer_gone && registry_.Find(e.device, &slot) == nullptr) return false;
+  }
+  if (!queue_->Quiet()) return false;
+  pop_ns_ = SteadyNs();
+  for (std::size_t i = 0; i < count; ++i) Process(entries[i]);
+  FlushPoseBatches();
+  if (metrics_ != nullptr) ObserveLatency(entries, count);
+  stepped_on_receive_ += count;
+  timing_.ObservePass(SteadyNs() - pop_ns_);
+  return true;
+}
+
 // What was queued when the stop came is still processed (once: publishers may go on).
 void Worker::Drain() {
   for (std::size_t round = 0; round * kPopBatch < queue_->capacity(); ++round) {
     const std::size_t n = queue_->PopUntil(&pop_buffer_, SteadyClock::now());
     pop_ns_ = SteadyNs();
     for (std::size_t i = 0; i < n; ++i) Process(pop_buffer_[i]);
+    queue_->Finished(n);
     FlushPoseBatches();
     if (n < kPopBatch) break;
   }
@@ -435,10 +471,10 @@ bool Worker::Write(fdds::DataWriter* writer, void* sample) {
 }
 
 // One clock reading for the whole batch: each reading's latency ends when the batch is done.
-void Worker::ObserveLatency(std::size_t n) {
+void Worker::ObserveLatency(const QueuedSample* entries, std::size_t n) {
   const std::int64_t done_ns = SteadyNs();
   for (std::size_t i = 0; i < n; ++i) {
-    const QueuedSample& entry = pop_buffer_[i];
+    const QueuedSample& entry = entries[i];
     if (entry.writer_gone || entry.drops_only) continue;
     latency_.Observe(done_ns - entry.received_ns);
   }
@@ -615,6 +651,7 @@ void Worker::FillServiceCounts(std::int64_t now_ns) {
   s.messages_malformed = dds::MalformedMessages().load(std::memory_order_relaxed);
   s.queue_capacity = static_cast<std::uint32_t>(queue_->capacity());
   s.queue_high_water = static_cast<std::uint32_t>(queue_->high_water());
+  s.samples_stepped_on_receive = stepped_on_receive_;
   if (fleet_ != nullptr) {
     s.fleet_members = fleet_->members();
     s.fleet_buckets_owned = fleet_->owned();

@@ -11,6 +11,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,7 @@ struct WorkerEntities {
   const BindingCounts* binding_counts = nullptr;
 };
 
-class Worker {
+class Worker : public ReceiveStepper {
  public:
   // Allocates for config.service.max_devices devices up front (on the constructing thread).
   // saver: where the devices' learned states go and come from (service.state_dir); nullptr when
@@ -73,13 +74,18 @@ class Worker {
          const WorkerEntities& entities, StateSaver* saver = nullptr,
          CommandQueue* commands = nullptr, MetricsExporter* metrics = nullptr,
          const FleetShare* fleet = nullptr);
-  ~Worker();
+  ~Worker() override;
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
 
   // The worker thread's body: processes readings until stop is set, then what is queued, and
   // publishes a status at start, every service.status_period_s and at the end.
   void Run(const std::atomic<bool>& stop);
+
+  // service.step_on_receive: on a DDS receive thread, steps the readings of one message at once
+  // when the worker is idle (not in a pass), nothing is queued or in its hands, and their device
+  // is held already; false (they are queued) otherwise, and whenever the worker is not running.
+  bool TryStep(const QueuedSample* entries, std::size_t count) override;
 
  private:
   struct Slot;
@@ -109,7 +115,7 @@ class Worker {
   // False when the write failed (counted in publish_errors).
   bool Write(eprosima::fastdds::dds::DataWriter* writer, void* sample);
   // The latency of the n readings just processed (metrics).
-  void ObserveLatency(std::size_t n);
+  void ObserveLatency(const QueuedSample* entries, std::size_t n);
   // Renews the liveliness of the pose, bias and stillness writers at their readers (hot standby:
   // a service whose worker stops asserting is passed over once the readers' lease runs out).
   void AssertLiveliness();
@@ -175,6 +181,12 @@ class Worker {
   WorkerLatency latency_;    // worker only; copied to metrics_ with each status
   WorkerTiming timing_;      // the status's TimingSplit, one status period at a time
   std::int64_t pop_ns_ = 0;  // when the worker last took readings off the queue
+  // service.step_on_receive: a pass of the worker, or readings stepped on a receive thread,
+  // hold it; TryStep steps only while the worker runs (receive_open_, under it).
+  const bool step_on_receive_;
+  std::mutex pass_mutex_;
+  bool receive_open_ = false;
+  std::uint64_t stepped_on_receive_ = 0;  // readings TryStep took (the status's count)
   const FleetShare* const fleet_;
   std::uint64_t fleet_version_ = 0;          // of the share last handed off by
   std::uint64_t fleet_devices_adopted_ = 0;  // created in a bucket a change gave this member

@@ -270,6 +270,7 @@ ServiceStatus MakeServiceStatus() {
   s.fleet_membership_changes = 122;
   s.fleet_devices_adopted = 123;
   s.fleet_devices_handed_off = 124;
+  s.samples_stepped_on_receive = 125;
   s.devices = {MakeDeviceStatus("alpha", 0), MakeDeviceStatus("0123456789abcde", 100)};
   return s;
 }
@@ -318,6 +319,7 @@ TEST(Convert, ServiceStatusRoundTrip) {
   EXPECT_EQ(r.fleet_membership_changes, s.fleet_membership_changes);
   EXPECT_EQ(r.fleet_devices_adopted, s.fleet_devices_adopted);
   EXPECT_EQ(r.fleet_devices_handed_off, s.fleet_devices_handed_off);
+  EXPECT_EQ(r.samples_stepped_on_receive, s.samples_stepped_on_receive);
   ASSERT_EQ(r.devices.size(), s.devices.size());
   for (std::size_t i = 0; i < s.devices.size(); ++i) ExpectSame(r.devices[i], s.devices[i]);
 }

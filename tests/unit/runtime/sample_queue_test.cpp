@@ -109,6 +109,73 @@ TEST(SampleQueue, ASpinNeverOutlastsTheDeadline) {
   EXPECT_GE(std::chrono::steady_clock::now(), deadline);
 }
 
+// service.step_on_receive: a stepper that takes what it is offered while the queue is quiet, as
+// the worker does, and records it.
+class QuietStepper : public ReceiveStepper {
+ public:
+  explicit QuietStepper(SampleQueue* queue) : queue_(queue) {}
+  bool TryStep(const QueuedSample* entries, std::size_t count) override {
+    if (!queue_->Quiet()) return false;
+    for (std::size_t i = 0; i < count; ++i) stepped.push_back(entries[i].seq);
+    return true;
+  }
+  std::vector<std::uint64_t> stepped;
+
+ private:
+  SampleQueue* queue_;
+};
+
+// A reading is stepped on the receive thread only when none is queued, in the worker's hands or
+// owed as a drop: it can never overtake one before it.
+TEST(SampleQueue, AReadingIsSteppedOnReceiveOnlyWhenNoneWaitsBeforeIt) {
+  SampleQueue q(8, 1);
+  QuietStepper stepper(&q);
+  q.SetReceiveStepper(&stepper);
+  const auto now = std::chrono::steady_clock::now();
+  std::vector<QueuedSample> out(8);
+  EXPECT_TRUE(q.Quiet());
+  EXPECT_TRUE(q.Push(Entry(1, "a")));
+  QueuedSample batch[2] = {Entry(2, "a"), Entry(3, "a")};
+  EXPECT_EQ(q.PushMany(batch, 2), 0u);
+  EXPECT_EQ(stepper.stepped, (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_EQ(q.PopUntil(&out, now), 0u) << "nothing was queued";
+  EXPECT_EQ(q.high_water(), 0u);
+
+  // The worker holds readings it took (popped, not yet finished): the next ones queue behind.
+  q.SetReceiveStepper(nullptr);
+  EXPECT_TRUE(q.Push(Entry(4, "a")));
+  q.SetReceiveStepper(&stepper);
+  EXPECT_FALSE(q.Quiet()) << "one in the ring";
+  ASSERT_EQ(q.PopUntil(&out, now), 1u);
+  EXPECT_FALSE(q.Quiet()) << "one in the worker's hands";
+  EXPECT_TRUE(q.Push(Entry(5, "a")));
+  EXPECT_EQ(stepper.stepped.size(), 3u);
+  q.Finished(1);
+  EXPECT_FALSE(q.Quiet()) << "5 is queued";
+  ASSERT_EQ(q.PopUntil(&out, now), 1u);
+  EXPECT_EQ(out[0].seq, 5u);
+  q.Finished(1);
+  EXPECT_TRUE(q.Quiet());
+  EXPECT_TRUE(q.Push(Entry(6, "a")));
+  EXPECT_EQ(stepper.stepped.back(), 6u);
+
+  // A drop not yet handed over (the device over its share): quiet only once the worker has it.
+  q.SetReceiveStepper(nullptr);
+  for (std::uint64_t i = 10; i < 15; ++i) q.Push(Entry(i, "a"));  // half the ring fits: 14 drops
+  q.SetReceiveStepper(&stepper);
+  out.resize(4);  // no room for the drop: it stays owed
+  ASSERT_EQ(q.PopUntil(&out, now), 4u);
+  q.Finished(4);
+  EXPECT_FALSE(q.Quiet()) << "the drop of 14 is owed to device a";
+  EXPECT_TRUE(q.Push(Entry(19, "a")));
+  EXPECT_EQ(stepper.stepped.back(), 6u) << "19 queued behind the drop";
+  ASSERT_EQ(q.PopUntil(&out, now), 1u);
+  EXPECT_EQ(out[0].seq, 19u);
+  EXPECT_EQ(out[0].dropped_before, 1u);
+  q.Finished(1);
+  EXPECT_TRUE(q.Quiet());
+}
+
 TEST(DeviceKey, BoundedAndComparable) {
   EXPECT_EQ(DeviceKey::From("abc"), DeviceKey::From("abc"));
   EXPECT_FALSE(DeviceKey::From("abc") == DeviceKey::From("abd"));

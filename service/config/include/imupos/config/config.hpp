@@ -34,6 +34,8 @@ struct ServiceConfig {
   std::int32_t queue_capacity = 16384;
   // How long the worker polls the empty queue before it sleeps (us; 0: it sleeps at once).
   std::int32_t worker_spin_us = 0;
+  // Readings stepped on the DDS receive thread while the worker is idle (no hand-off).
+  bool step_on_receive = false;
   // Memory one device's estimator may hold (MiB): caps 1024 devices at 1 GiB.
   double device_memory_mb = 2.0;
   double stale_after_s = 2.0;  // a device silent this long is reported stale

@@ -116,6 +116,8 @@ struct ServiceStatus {
   std::uint64_t fleet_membership_changes = 0;
   std::uint64_t fleet_devices_adopted = 0;
   std::uint64_t fleet_devices_handed_off = 0;
+  // service.step_on_receive: readings stepped on the receive thread instead of queued.
+  std::uint64_t samples_stepped_on_receive = 0;
 };
 
 }  // namespace imupos::dds

@@ -45,6 +45,15 @@ struct QueuedSample {
   std::uint32_t bucket = 0;  // the queue's fair-share bucket of the device
 };
 
+// What takes a reading on the thread that brought it instead of queueing it
+// (service.step_on_receive: the worker, when it is idle). Called with the readings of one
+// message, in order; true when it took them all, false when they are to be queued.
+class ReceiveStepper {
+ public:
+  virtual ~ReceiveStepper() = default;
+  virtual bool TryStep(const QueuedSample* entries, std::size_t count) = 0;
+};
+
 class SampleQueue {
  public:
   // devices: how many the service holds (service.max_devices): the buckets for the fair share.
@@ -63,6 +72,17 @@ class SampleQueue {
                        std::chrono::steady_clock::time_point deadline,
                        std::chrono::nanoseconds spin = std::chrono::nanoseconds::zero());
   void Wake();
+
+  // service.step_on_receive: Push and PushMany first offer their readings to stepper (nullptr:
+  // none), which may take them only while Quiet(). Set by the worker while it runs.
+  void SetReceiveStepper(ReceiveStepper* stepper) noexcept {
+    stepper_.store(stepper, std::memory_order_release);
+  }
+  // No reading waits in the ring or in the worker's hands (taken by PopUntil, not yet Finished),
+  // and no drop waits to be handed over: a reading taken now cannot overtake one before it.
+  bool Quiet() noexcept;
+  // Worker side: the entries of the last PopUntil are processed.
+  void Finished(std::size_t count) noexcept;
 
   std::uint64_t overflow_count() const noexcept {
     return overflow_.load(std::memory_order_relaxed);
@@ -92,6 +112,8 @@ class SampleQueue {
   std::size_t active_buckets_ = 0;      // buckets with readings queued
   std::vector<std::uint32_t> pending_;  // buckets that may hold drops not yet handed over
   bool woken_ = false;
+  std::size_t in_flight_ = 0;  // under mutex_: taken by PopUntil, not yet Finished
+  std::atomic<ReceiveStepper*> stepper_{nullptr};
   std::atomic<bool> woken_hint_{false};  // woken_, for a spinning PopUntil (no lock)
   std::mutex mutex_;
   std::condition_variable ready_;
