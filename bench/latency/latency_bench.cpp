@@ -3,6 +3,7 @@
 //
 //   imupos-bench-latency --transport shm|udp --rate HZ|max [--count N] [--skip N] [--rounds R]
 //                        [--smoke] [--work DIR] [--security-dir DIR] [--spin-us US]
+//                        [--step-on-receive]
 //
 // This process is the probe: it publishes one device on imupos/imu (a simulated BMI-class
 // recording at 1 kHz device time, rest and motion, so the estimator does its real work) and
@@ -25,6 +26,9 @@
 // --spin-us US adds the service with service.worker_spin_us = US (the worker polls the empty
 // queue that long before it sleeps): spin_ratio_* against the relay, spin_vs_service_* against
 // the service without it.
+// --step-on-receive adds the service with service.step_on_receive (a reading is stepped on the
+// receive thread when the worker is idle: no hand-off): inline_ratio_* against the relay,
+// inline_vs_service_* against the service without it.
 // Ends with `RESULT {json}`: p50/p90/p99/max of each target and the ratios service/relay.
 // Exit codes: 0 measured, 1 a target failed (no match, no pose, bad exit), 2 bad arguments.
 #include <sys/stat.h>
@@ -209,7 +213,7 @@ ib::Json Stats(const Target& t, const std::string& prefix, ib::Json* json,
 constexpr const char* kUsage =
     "usage: imupos-bench-latency --transport shm|udp --rate HZ|max [--count N] [--skip N]\n"
     "                            [--rounds R] [--smoke] [--work DIR] [--security-dir DIR]\n"
-    "                            [--spin-us US]\n"
+    "                            [--spin-us US] [--step-on-receive]\n"
     "\n"
     "Sample-to-pose latency of imupos-service against a bare Fast DDS relay and the relay\n"
     "with the service's thread hand-off, measured in alternation in the same run\n"
@@ -223,8 +227,9 @@ struct Args {
   bool smoke = false;
   long count = -1, skip = -1, rounds = -1;  // -1: the mode's default
   std::string work = "/tmp/imupos-bench-latency";
-  std::string security_dir;  // empty: no secured target
-  long spin_us = 0;          // > 0: a target with service.worker_spin_us this long
+  std::string security_dir;      // empty: no secured target
+  long spin_us = 0;              // > 0: a target with service.worker_spin_us this long
+  bool step_on_receive = false;  // a target with service.step_on_receive
 };
 
 void DefineOptions(CLI::App& app, Args* a) {
@@ -268,6 +273,10 @@ void DefineOptions(CLI::App& app, Args* a) {
               "empty queue this long before it sleeps): ratios spin_* against the relay and the "
               "service without spin, same run")
       ->type_name("US");
+  app.add_flag("--step-on-receive", a->step_on_receive,
+               "also measure the service with service.step_on_receive (readings stepped on the "
+               "receive thread while the worker is idle): ratios inline_* against the relay and "
+               "the service without it, same run");
   app.footer(
       "Exit codes: 0 measured, 1 a target failed (no match, no pose, bad exit), 2 bad "
       "arguments.");
@@ -308,12 +317,19 @@ int Run(const Args& args) {
     cfg << "service:\n  dds_profile: " << dds_profile << "\n  log_level: warn\n"
         << "  worker_spin_us: " << args.spin_us << "\n";
   }
+  const bool inline_step = args.step_on_receive;
+  const std::string inline_config_path = work + "/service_inline_" + transport + ".yaml";
+  if (inline_step) {
+    std::ofstream cfg(inline_config_path);
+    cfg << "service:\n  dds_profile: " << dds_profile << "\n  log_level: warn\n"
+        << "  step_on_receive: true\n";
+  }
   const idds::SecurityFiles probe_security =
       secure ? idds::SecurityFilesInDir(args.security_dir, "probe") : idds::SecurityFiles{};
   idds::LoadQosProfiles(idds::DefaultQosFile());
   const auto rec = ib::RealisticRecording(1000.0);
 
-  std::vector<Target> targets(3 + (secure ? 1 : 0) + (spin ? 1 : 0));
+  std::vector<Target> targets(3 + (secure ? 1 : 0) + (spin ? 1 : 0) + (inline_step ? 1 : 0));
   targets[0].name = "service";
   targets[0].service = true;
   targets[0].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", config_path};
@@ -327,11 +343,17 @@ int Run(const Args& args) {
     targets[3].secured = true;
     targets[3].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", secured_config_path};
   }
-  const std::size_t spin_index = targets.size() - 1;
+  const std::size_t spin_index = 3 + (secure ? 1 : 0);
   if (spin) {
     targets[spin_index].name = "service_spin";
     targets[spin_index].service = true;
     targets[spin_index].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", spin_config_path};
+  }
+  const std::size_t inline_index = spin_index + (spin ? 1 : 0);
+  if (inline_step) {
+    targets[inline_index].name = "service_inline";
+    targets[inline_index].service = true;
+    targets[inline_index].argv_prefix = {IMUPOS_BENCH_SERVICE_EXE, "--config", inline_config_path};
   }
 
   int failures = 0;
@@ -392,6 +414,7 @@ int Run(const Args& args) {
   Stats(targets[2], "handoff_", &json, &x);
   if (secure) Stats(targets[3], "secured_", &json, &x);
   if (spin) Stats(targets[spin_index], "spin_", &json, &x);
+  if (inline_step) Stats(targets[inline_index], "inline_", &json, &x);
   auto ratio = [&](const std::string& a, const std::string& b) {
     return x[b] > 0.0 ? x[a] / x[b] : 0.0;
   };
@@ -414,6 +437,13 @@ int Run(const Args& args) {
         .Add("spin_ratio_p99", ratio("spin_p99", "relay_p99"))
         .Add("spin_vs_service_p50", ratio("spin_p50", "p50"))
         .Add("spin_vs_service_p99", ratio("spin_p99", "p99"));
+  }
+  if (inline_step) {
+    // Stepping on the receive thread against the relay, and against the service without it.
+    json.Add("inline_ratio_p50", ratio("inline_p50", "relay_p50"))
+        .Add("inline_ratio_p99", ratio("inline_p99", "relay_p99"))
+        .Add("inline_vs_service_p50", ratio("inline_p50", "p50"))
+        .Add("inline_vs_service_p99", ratio("inline_p99", "p99"));
   }
   json.Add("target_p50", 1.10)
       .Add("target_p99", 1.25)
