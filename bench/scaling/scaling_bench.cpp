@@ -182,7 +182,8 @@ class StatusKeeper : public fdds::DataReaderListener {
 struct Settings {
   std::size_t batch = 1;
   double pose_rate_hz = 0.0;
-  bool pose_batch = false;  // the service's poses on imupos/pose_batch (--pose-batch)
+  bool pose_batch = false;       // the service's poses on imupos/pose_batch (--pose-batch)
+  bool step_on_receive = false;  // service.step_on_receive (--step-on-receive)
   double duration_s = 30.0;
   double search_duration_s = 8.0;
   std::string work = "/tmp/imupos-bench-scaling";
@@ -221,13 +222,14 @@ Point RunPoint(const Settings& st, std::size_t n, double duration_s,
   const int domain = ib::PickFreeDomain();
   const std::string tag = "n" + std::to_string(n) + "_b" + std::to_string(st.batch) + "_r" +
                           std::to_string(static_cast<int>(st.pose_rate_hz)) +
-                          (st.pose_batch ? "_pb" : "");
+                          (st.pose_batch ? "_pb" : "") + (st.step_on_receive ? "_rx" : "");
   const std::string config_path = st.work + "/service_" + tag + ".yaml";
   {
     std::ofstream cfg(config_path);
     cfg << "service:\n  dds_profile: " << st.dds_profile << "\n  max_devices: " << kMaxDevices
         << "\n  pose_rate_hz: " << st.pose_rate_hz
         << "\n  pose_output: " << (st.pose_batch ? "pose_batch" : "pose")
+        << "\n  step_on_receive: " << (st.step_on_receive ? "true" : "false")
         << "\n  status_period_s: 0.5\n  stale_after_s: 10.0\n  release_after_s: 60.0\n"
            "  log_level: warn\n"
         << (st.security_dir.empty() ? std::string() : ib::SecuritySection(st.security_dir));
@@ -452,7 +454,7 @@ constexpr const char* kUsage =
     "S]\n"
     "                            [--devices N] [--max-devices N] [--udp] [--relay | "
     "--relay-handoff]\n"
-    "                            [--smoke] [--work DIR]\n"
+    "                            [--step-on-receive] [--smoke] [--work DIR]\n"
     "\n"
     "How many devices at 1 kHz imupos-service (or the bare relay) serves without loss: a\n"
     "search N = 10, 20, 40, ... to the first failure, bisected, the largest pass confirmed\n"
@@ -497,6 +499,9 @@ void DefineOptions(CLI::App& app, Args* a) {
       ->default_str("");
   cli::AddInt(app, "--max-devices", &a->max_devices, 1, max,
               "the search's upper bound (at most 20 with --smoke)");
+  app.add_flag("--step-on-receive", st.step_on_receive,
+               "the service steps readings on the receive thread while its worker is idle "
+               "(service.step_on_receive)");
   app.add_flag("--udp", a->udp, "the UDP-only profile (the tests' profile + _udp)");
   app.add_flag("--relay", st.relay, "measure imupos-bench-relay, the bare Fast DDS baseline");
   app.add_flag("--relay-handoff", a->relay_handoff,
@@ -607,6 +612,7 @@ int Run(const Args& args) {
       .Add("batch", static_cast<std::uint64_t>(st.batch))
       .Add("pose_rate_hz", st.pose_rate_hz)
       .Add("pose_output", st.pose_batch ? "pose_batch" : "pose")
+      .Add("step_on_receive", st.step_on_receive)
       .Add("duration_s", st.duration_s)
       .Add("smoke", smoke)
       .Add("max_devices_zero_loss", static_cast<std::uint64_t>(confirmed ? best.devices : 0))
