@@ -45,11 +45,17 @@ def main(path):
                 "|---|---|---|---|---|---|---|---|"]
         for r in lat:
             rate = r.get("rate", r.get("rate_hz"))
-            for label, p in (("service", ""), ("bare relay", "relay_"), ("relay + hand-off", "handoff_")):
+            paths = [("service", ""), ("bare relay", "relay_"), ("relay + hand-off", "handoff_")]
+            if "inline_p50_us" in r:
+                paths.append(("service, step_on_receive", "inline_"))
+            for label, p in paths:
                 out.append(f"| {r['transport']} | {rate} | {label} | {f(r[p + 'p50_us'])} | {f(r[p + 'p90_us'])} | "
                            f"{f(r[p + 'p99_us'])} | {f(r[p + 'max_us'])} | {f(r[p + 'rate_achieved_hz'])} |")
             out.append(f"| | | **ratio service / relay** | **{f(r['ratio_p50'], 2)}** (≤ 1.10) | {f(r['ratio_p90'], 2)} | "
                        f"**{f(r['ratio_p99'], 2)}** (≤ 1.25) | {f(r['ratio_max'], 2)} | |")
+            if "inline_ratio_p50" in r:
+                out.append(f"| | | **ratio step_on_receive / relay** | **{f(r['inline_ratio_p50'], 2)}** | | "
+                           f"**{f(r['inline_ratio_p99'], 2)}** | | |")
         out += ["", "Missing poses: " + ", ".join(
             f"{r['transport']}/{r.get('rate')}: {r['missing']}/{r['relay_missing']}/{r['handoff_missing']}" for r in lat)
             + " (service/relay/hand-off); shared-memory files left: "

@@ -69,7 +69,7 @@ run estimator "$bin/imupos-estimator-bench" $smoke
 for transport in shm udp; do
   for rate in 1000 max; do
     run "latency_${transport}_${rate}" "$bin/imupos-bench-latency" $smoke --transport "$transport" \
-      --rate "$rate" --work "$work/latency_${transport}_${rate}"
+      --rate "$rate" --step-on-receive --work "$work/latency_${transport}_${rate}"
   done
 done
 run scaling_relay "$bin/imupos-bench-scaling" $smoke --relay --work "$work/scaling_relay"
