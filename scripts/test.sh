@@ -3,8 +3,9 @@
 #   1. unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
 #   2. everything (unit, scenario, recordings, integration, smoke benchmarks) in build/, but the
 #      fleet tier (label fleet: three services in network namespaces), which is run apart with
-#      `ctest --test-dir build -L fleet` (docs/scaling.md: it failed 1 run in 12 here, a device
-#      briefly unserved after a member was killed, not yet explained)
+#      `ctest --test-dir build -L fleet` (docs/scaling.md: its flake, readings lost to full UDP
+#      buffers and resent only at a 3 s heartbeat, is fixed, 20 of 20 runs; beside parallel builds
+#      at a load of 7-9 it still failed 1 run in 6, so it stays out of the CI run)
 #   3. the fuzz targets, 60 s each with seed 1 (tests/fuzz/run.sh, clang, build-fuzz/;
 #      docs/fuzzing.md), skipped, saying so, when clang's fuzzer runtime is missing. The seed
 #      makes the inputs tried the same on every machine: what fails here fails on a developer's
