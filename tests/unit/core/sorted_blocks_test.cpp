@@ -223,43 +223,49 @@ TEST(SortedBlocks, FixedPointRoundsToTheNearestStepAndClampsAtTheLimit) {
   EXPECT_NEAR(SortedBlocks::FromFixed(SortedBlocks::Fixed(9.80665)), 9.80665, 0.5 * kStep);
 }
 
+// Two short sorted sequences of integer levels in [0, top] (ties within and across them), and
+// their merge sorted: the brute force for the two-sequence selections.
+struct TwoSorted {
+  std::vector<double> a, c, merged;
+};
+TwoSorted RandomTwoSorted(std::mt19937_64& rng, int top) {
+  std::uniform_int_distribution<int> value(0, top);
+  TwoSorted t;
+  t.a.resize(rng() % 12);
+  t.c.resize(rng() % 12);
+  for (double& x : t.a) x = value(rng);
+  for (double& x : t.c) x = value(rng);
+  std::sort(t.a.begin(), t.a.end());
+  std::sort(t.c.begin(), t.c.end());
+  t.merged = t.a;
+  t.merged.insert(t.merged.end(), t.c.begin(), t.c.end());
+  std::sort(t.merged.begin(), t.merged.end());
+  return t;
+}
+
 TEST(KthOfTwo, IsTheKthOfTheMergedSequences) {
   std::mt19937_64 rng(5);
-  std::uniform_int_distribution<int> value(0, 20);
   for (int trial = 0; trial < 400; ++trial) {
-    std::vector<double> a(rng() % 12), c(rng() % 12);
-    for (double& x : a) x = value(rng);
-    for (double& x : c) x = value(rng);
-    std::sort(a.begin(), a.end());
-    std::sort(c.begin(), c.end());
-    std::vector<double> merged(a);
-    merged.insert(merged.end(), c.begin(), c.end());
-    std::sort(merged.begin(), merged.end());
-    const auto fa = [&a](std::size_t i) { return a[i]; };
-    const auto fc = [&c](std::size_t i) { return c[i]; };
+    const TwoSorted t = RandomTwoSorted(rng, 20);
+    const std::vector<double>& merged = t.merged;
+    const auto fa = [&t](std::size_t i) { return t.a[i]; };
+    const auto fc = [&t](std::size_t i) { return t.c[i]; };
     for (std::size_t k = 0; k < merged.size(); ++k) {
-      ASSERT_EQ(KthOfTwo(fa, a.size(), fc, c.size(), k), merged[k]) << trial << " " << k;
+      ASSERT_EQ(KthOfTwo(fa, t.a.size(), fc, t.c.size(), k), merged[k]) << trial << " " << k;
     }
   }
 }
 
 TEST(KthPairOfTwo, IsTheKthAndTheOneBeforeItOfTheMergedSequences) {
   std::mt19937_64 rng(7);
-  std::uniform_int_distribution<int> value(0, 8);  // few levels: many ties across a and c
   for (int trial = 0; trial < 400; ++trial) {
-    std::vector<double> a(rng() % 12), c(rng() % 12);
-    for (double& x : a) x = value(rng);
-    for (double& x : c) x = value(rng);
-    std::sort(a.begin(), a.end());
-    std::sort(c.begin(), c.end());
-    std::vector<double> merged(a);
-    merged.insert(merged.end(), c.begin(), c.end());
-    std::sort(merged.begin(), merged.end());
-    const auto fa = [&a](std::size_t i) { return a[i]; };
-    const auto fc = [&c](std::size_t i) { return c[i]; };
+    const TwoSorted t = RandomTwoSorted(rng, 8);  // few levels: many ties across a and c
+    const std::vector<double>& merged = t.merged;
+    const auto fa = [&t](std::size_t i) { return t.a[i]; };
+    const auto fc = [&t](std::size_t i) { return t.c[i]; };
     for (std::size_t k = 1; k < merged.size(); ++k) {
       double kth = -1.0, before = -1.0;
-      KthPairOfTwo(fa, a.size(), fc, c.size(), k, &kth, &before);
+      KthPairOfTwo(fa, t.a.size(), fc, t.c.size(), k, &kth, &before);
       ASSERT_EQ(kth, merged[k]) << trial << " " << k;
       ASSERT_EQ(before, merged[k - 1]) << trial << " " << k;
     }
