@@ -120,8 +120,8 @@ Worker::Worker(const config::Config& config, const ServiceOptions& options, Samp
       health_(config.health),
       metrics_(metrics),
       timing_(start_ns_),
-      fleet_(fleet),
-      step_on_receive_(config.service.step_on_receive) {
+      step_on_receive_(config.service.step_on_receive),
+      fleet_(fleet) {
   status_.service_id = options.service_id;
   status_.timing.write_max_topic.reserve(31);  // the longest topic name the message holds
   reply_msg_.service_id(options.service_id.substr(0, 31));
