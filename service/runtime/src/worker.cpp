@@ -120,7 +120,6 @@ Worker::Worker(const config::Config& config, const ServiceOptions& options, Samp
       health_(config.health),
       metrics_(metrics),
       timing_(start_ns_),
-      step_on_receive_(config.service.step_on_receive),
       fleet_(fleet) {
   status_.service_id = options.service_id;
   status_.timing.write_max_topic.reserve(31);  // the longest topic name the message holds
@@ -141,7 +140,7 @@ void Worker::Run(const std::atomic<bool>& stop) {
   auto next_housekeeping = SteadyClock::now();
   auto next_liveliness = SteadyClock::now();
   std::int64_t next_status_ns = SteadyNs() + status_period_ns_;
-  if (step_on_receive_) {
+  if (config_.service.step_on_receive) {
     receive_open_ = true;
     queue_->SetReceiveStepper(this);
   }
@@ -197,9 +196,7 @@ bool Worker::TryStep(const QueuedSample* entries, std::size_t count) {
   // A new device is the worker's to create (its estimator, a saved state read from disk): not on
   // a receive thread.
   for (std::size_t i = 0; i < count; ++i) {
-    const QueuedSample& e = entries[i];
-    std::size_t slot = 0;
-    if (!e.writer_gone && registry_.Find(e.device, &slot) == nullptr) return false;
+    if (!entries[i].writer_gone && registry_.Find(entries[i].device) == nullptr) return false;
   }
   if (!queue_->Quiet()) return false;
   pop_ns_ = SteadyNs();

@@ -183,7 +183,6 @@ class Worker : public ReceiveStepper {
   std::int64_t pop_ns_ = 0;  // when the worker last took readings off the queue
   // service.step_on_receive: a pass of the worker, or readings stepped on a receive thread,
   // hold it; TryStep steps only while the worker runs (receive_open_, under it).
-  const bool step_on_receive_;
   std::mutex pass_mutex_;
   bool receive_open_ = false;
   std::uint64_t stepped_on_receive_ = 0;  // readings TryStep took (the status's count)
