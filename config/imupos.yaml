@@ -332,12 +332,26 @@ attitude:
   # Unit: rad/s. Range: >= 0.
   tilt_correction_max_rate_rad_s: 0.0
 
-  # Learn the tilt drift seen over a motion (the gravity mismatch at the next rest over the motion's
-  # duration) and remove it during later motions.
-  # On hand-moved MEMS IMUs a tilt drift appears only during motion (about 0.045 deg/s), larger than
-  # any change of the gyro bias between rests.
+  # Learn from the tilt each motion leaves at the next rest (the gravity mismatch) and remove it
+  # during later motions, as motion_tilt_model takes it.
+  # On hand-moved MEMS IMUs a tilt drift appears only during motion, larger than any change of the
+  # gyro bias between rests.
   # Range: true | false.
   learn_motion_tilt_drift: true
+
+  # What that tilt is taken for: drift (a drift rate in nav, the tilt over the motion's duration)
+  # or gyro_errors (the gyro's scale-factor and axis-misalignment error, seen through the rates
+  # turned, and a drift at no rate, learned together by least squares over the rests).
+  # On BROAD the tilt after a motion is 0.05-0.3 % of the angle turned through, the signature of
+  # rate errors: gyro_errors halves the error of fast-turning trials at 3 s and loses on slow
+  # translations (docs/estimator.md).
+  # Range: drift | gyro_errors.
+  motion_tilt_model: drift
+
+  # motion_tilt_model gyro_errors: prior standard deviation of the drift at no rate (the rate
+  # errors' prior is gyro_rate_error_fraction).
+  # Unit: rad/s. Range: [1e-06, 1].
+  tilt_drift_prior_rad_s: 0.002
 
   # After a motion, the rest must last this long before the tilt the motion left is measured
   # against the rest's mean force, which also gives the rest's gravity.

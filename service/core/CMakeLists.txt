@@ -12,6 +12,7 @@ add_library(imupos_core
   src/attitude.cpp
   src/rest_estimates.cpp
   src/levelling.cpp
+  src/gyro_calibration.cpp
   src/strapdown.cpp
   src/published_tilt.cpp
   src/velocity_dedrift.cpp

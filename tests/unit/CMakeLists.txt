@@ -26,6 +26,7 @@ add_executable(imupos_unit_tests
   core/attitude_test.cpp
   core/rest_estimates_test.cpp
   core/levelling_test.cpp
+  core/gyro_calibration_test.cpp
   core/drift_covariance_test.cpp
   core/mount_test.cpp
   core/commands_test.cpp

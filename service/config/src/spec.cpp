@@ -248,6 +248,7 @@ using core::BiasEstimatorKind;
 using core::DetectorKind;
 using core::GateConfig;
 using core::IntegrationConfig;
+using core::MotionTiltModel;
 using core::MountConfig;
 using core::StillnessConfig;
 using core::UncertaintyConfig;
@@ -418,8 +419,20 @@ std::vector<Entry> MakeEntries() {
            &AttitudeConfig::tilt_correction_max_rate_rad_s, AtLeast(0), "rad/s",
            "The published tilt may always move away from the gyro attitude at least this fast."),
       Bool("attitude.learn_motion_tilt_drift", kAttitude, &AttitudeConfig::learn_motion_tilt_drift,
-           "Learn the tilt drift seen over a motion (the gravity mismatch at the next rest over "
-           "the motion's duration) and remove it during later motions."),
+           "Learn from the tilt each motion leaves at the next rest (the gravity mismatch) and "
+           "remove it during later motions, as motion_tilt_model takes it."),
+      Choice("attitude.motion_tilt_model", kAttitude, &AttitudeConfig::motion_tilt_model,
+             std::vector<std::pair<std::string, MotionTiltModel>>{
+                 {core::ToString(MotionTiltModel::kDrift), MotionTiltModel::kDrift},
+                 {core::ToString(MotionTiltModel::kGyroErrors), MotionTiltModel::kGyroErrors}},
+             "What that tilt is taken for: drift (a drift rate in nav, the tilt over the motion's "
+             "duration) or gyro_errors (the gyro's scale-factor and axis-misalignment error, seen "
+             "through the rates turned, and a drift at no rate, learned together by least squares "
+             "over the rests)."),
+      Real("attitude.tilt_drift_prior_rad_s", kAttitude, &AttitudeConfig::tilt_drift_prior_rad_s,
+           Between(1e-6, 1.0), "rad/s",
+           "motion_tilt_model gyro_errors: prior standard deviation of the drift at no rate (the "
+           "rate errors' prior is gyro_rate_error_fraction)."),
       Real("attitude.rest_compare_s", kAttitude, &AttitudeConfig::rest_compare_s,
            Between(0.001, 60.0), "s",
            "After a motion, the rest must last this long before the tilt the motion left is "

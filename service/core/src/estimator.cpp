@@ -17,6 +17,7 @@
 
 #include "imupos/core/drift_covariance.hpp"
 #include "imupos/core/force_gates.hpp"
+#include "imupos/core/gyro_calibration.hpp"
 #include "imupos/core/levelling.hpp"
 #include "imupos/core/mount.hpp"
 #include "imupos/core/published_tilt.hpp"
@@ -45,6 +46,9 @@ class StateMachine {
         gates_(c.stillness, detector_->force_gates_apply()),
         estimates_(c.bias, c.stillness, SToNs(detector_->lag_s())),
         levelling_(c.attitude, c.stillness.tilt_drift_allowance_rad_s),
+        gyro_cal_(c.attitude.gyro_rate_error_fraction, c.attitude.tilt_drift_prior_rad_s,
+                  c.attitude.learn_motion_tilt_drift &&
+                      c.attitude.motion_tilt_model == MotionTiltModel::kGyroErrors),
         tilt_(c.attitude),
         mount_(c.mount),
         covariance_(c.uncertainty, c.attitude.gyro_rate_error_fraction,
@@ -115,7 +119,9 @@ class StateMachine {
   void CompareRest(std::int64_t t_ns) noexcept;
   StrapdownModel Model() const noexcept {
     return StrapdownModel{estimates_.bias().gyro_body_rad_s, estimates_.ReferenceForceNav(),
-                          levelling_.drift_rate_nav_rad_s()};
+                          gyro_cal_.active() ? gyro_cal_.drift_correction_nav_rad_s()
+                                             : levelling_.drift_rate_nav_rad_s(),
+                          gyro_cal_.rate_error(), gyro_cal_.learned()};
   }
   // A moving step of the strapdown, followed by the published tilt.
   void MovingStep(const ImuSample& s, double dt_s) noexcept;
@@ -138,6 +144,7 @@ class StateMachine {
   ForceGates gates_;
   RestEstimates estimates_;
   Levelling levelling_;
+  GyroCalibration gyro_cal_;
   PublishedTilt tilt_;
   Mount mount_;
   // Recenter's frame: the published pose is q_out = yaw0^-1 q, p_out = yaw0^-1 (p - p0); the
@@ -187,6 +194,7 @@ void StateMachine::Reset() noexcept {
   gate_.Reset();
   estimates_.Reset();
   levelling_.Reset();
+  gyro_cal_.Reset();
   strapdown_.Reset();
   covariance_.Reset();
   recentred_ = Recentred{};
@@ -240,6 +248,7 @@ void StateMachine::ForgetMotion() noexcept {
   gates_.Reset();
   estimates_.ForgetRest();
   levelling_.ForgetRest();
+  gyro_cal_.Levelled();
   strapdown_.ForgetMotion();
   covariance_.Stop();  // the position kept carries what the motion cut short added
   tilt_.Reset();
@@ -286,9 +295,12 @@ void StateMachine::StepStill(const ImuSample& s, double dt_s, bool rest_claimed)
   covariance_.Still(dt_s, strapdown_.attitude());
   const double still_s = NsToS(s.t_ns - times_.rest_start_ns);
   if (!levelling_.Relevels(still_s)) {
-    levelling_.Unlevelled(s.gyro_rad_s - estimates_.bias().gyro_body_rad_s, dt_s);
+    const Eigen::Vector3d w_body = s.gyro_rad_s - estimates_.bias().gyro_body_rad_s;
+    levelling_.Unlevelled(w_body, dt_s);
+    if (gyro_cal_.active()) gyro_cal_.Unlevelled(w_body, strapdown_.attitude(), dt_s);
   } else {
     levelling_.Levelled(s.t_ns);
+    gyro_cal_.Levelled();
     strapdown_.SetAttitude(
         levelling_.Relevel(strapdown_.attitude(), detector_->mean_accel(), dt_s, still_s));
     covariance_.Levelled(strapdown_.attitude(), levelling_.RelevelGain(dt_s, still_s));
@@ -383,6 +395,7 @@ void StateMachine::Align(const RestStats& st, std::int64_t t_ns) noexcept {
   covariance_.Align(first, noise.accel_m_s2, noise.gyro_rad_s, noise.gravity_m_s2, st.count,
                     estimates_.gyro_bias_sigma_rad_s(), strapdown_.attitude());
   levelling_.Levelled(t_ns);
+  gyro_cal_.Levelled();
   floor_z_m_ = strapdown_.position().z();
   EnterRest(t_ns, st.first_t_ns, true);
   result_.aligned_now = true;
@@ -442,6 +455,7 @@ void StateMachine::EnterStill(std::int64_t t_ns) noexcept {
   // since the attitude was last levelled: a rest too short to re-level (a pause, a false stop)
   // stopped the velocity but not the tilt drift.
   levelling_.EnterRest(strapdown_.attitude(), levelling_.UnlevelledS(stop_ns));
+  gyro_cal_.EnterRest();
   covariance_.Stop();
   EnterRest(t_ns, t_ns, false);
   ++still_info_.transitions;
@@ -466,7 +480,12 @@ void StateMachine::CompareRest(std::int64_t t_ns) noexcept {
   levelling_.MarkCompared();
   RestStats st;
   if (!estimates_.Stats(t_ns, &st)) return;
-  levelling_.LearnTiltDrift(st.accel_mean);
+  const Eigen::Vector3d drift_removed_nav_rad_s = Model().drift_rate_nav_rad_s;
+  if (!levelling_.LearnTiltDrift(st.accel_mean)) {
+    gyro_cal_.Forget();
+  } else if (levelling_.measured_tilt()) {
+    gyro_cal_.Learn(levelling_.rest_tilt_correction_nav_rad(), drift_removed_nav_rad_s);
+  }
   estimates_.TakeRestGravity(st);
 }
 
@@ -474,6 +493,7 @@ void StateMachine::MovingStep(const ImuSample& s, double dt_s) noexcept {
   const StrapdownModel model = Model();
   const StrapdownStep step = strapdown_.Integrate(s, dt_s, model);
   levelling_.Unlevelled(step.w_body_rad_s, dt_s);
+  if (gyro_cal_.active()) gyro_cal_.Unlevelled(step.w_body_rad_s, strapdown_.attitude(), dt_s);
   FollowTilt(step, dt_s, model);
   GrowCovariance(dt_s);
 }

@@ -11,6 +11,7 @@ void Levelling::Reset() noexcept {
   slowest_s_ = config_.relevel_max_time_constant_s;
   tilt_drift_rate_rad_s_ = 0.0;
   drift_rate_nav_.setZero();
+  tilt_correction_.setZero();
   implausible_drifts_ = 0;
   tilt_budget_rad_ = 0.0;
   levelled_at_ns_ = 0;
@@ -52,6 +53,7 @@ void Levelling::EnterRest(const Eigen::Quaterniond& q_at_stop, double unlevelled
 }
 
 bool Levelling::LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept {
+  measured_tilt_ = false;
   if (last_motion_s_ < kMinMotionForDriftS) return true;
   // What is left of the drift after the learned drift was removed (the yaw part is no tilt).
   Eigen::Vector3d e = TiltError(q_rest_entry_, f_mean_body_m_s2);
@@ -67,7 +69,11 @@ bool Levelling::LearnTiltDrift(const Eigen::Vector3d& f_mean_body_m_s2) noexcept
       tilt_drift_rate_rad_s_ == 0.0
           ? rate
           : tilt_drift_rate_rad_s_ + kDriftGain * (rate - tilt_drift_rate_rad_s_);
-  if (config_.learn_motion_tilt_drift) drift_rate_nav_ += kDriftGain * e / last_motion_s_;
+  if (config_.learn_motion_tilt_drift && config_.motion_tilt_model == MotionTiltModel::kDrift) {
+    drift_rate_nav_ += kDriftGain * e / last_motion_s_;
+  }
+  tilt_correction_ = e;
+  measured_tilt_ = true;
   return true;
 }
 

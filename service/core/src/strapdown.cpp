@@ -24,7 +24,8 @@ void Strapdown::ForgetMotion() noexcept {
 
 StrapdownStep Strapdown::Integrate(const ImuSample& s, double dt_s,
                                    const StrapdownModel& model) noexcept {
-  const Eigen::Vector3d w_mid = s.gyro_rad_s - model.gyro_bias_rad_s;
+  Eigen::Vector3d w_mid = s.gyro_rad_s - model.gyro_bias_rad_s;
+  if (model.correct_rate_error) w_mid -= model.rate_error * w_mid;
   q_ = PropagateBodyRate(q_, w_mid, dt_s);
   if (model.drift_rate_nav_rad_s.squaredNorm() > 0.0) {
     q_ = RenormalizedNearUnit(RotationVectorToQuaternion(model.drift_rate_nav_rad_s * dt_s) * q_);

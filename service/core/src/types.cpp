@@ -51,6 +51,16 @@ const char* ToString(DetectorKind kind) {
   return "unknown";
 }
 
+const char* ToString(MotionTiltModel model) {
+  switch (model) {
+    case MotionTiltModel::kDrift:
+      return "drift";
+    case MotionTiltModel::kGyroErrors:
+      return "gyro_errors";
+  }
+  return "unknown";
+}
+
 SampleCounters& SampleCounters::operator+=(const SampleCounters& other) {
   received += other.received;
   accepted += other.accepted;

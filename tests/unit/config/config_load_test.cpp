@@ -77,6 +77,10 @@ TEST(ConfigLoad, RejectsWrongType) {
             Errors{"attitude.learn_motion_tilt_drift = yes: must be true or false"});
   EXPECT_EQ(ErrorsOf("stillness:\n  detector: Paper\n"),
             Errors{"stillness.detector = Paper: must be one of statistical | paper"});
+  EXPECT_EQ(ErrorsOf("attitude:\n  motion_tilt_model: scale\n"),
+            Errors{"attitude.motion_tilt_model = scale: must be one of drift | gyro_errors"});
+  EXPECT_EQ(ErrorsOf("attitude:\n  tilt_drift_prior_rad_s: 0\n"),
+            Errors{"attitude.tilt_drift_prior_rad_s = 0: must be in [1e-06, 1] rad/s"});
   EXPECT_EQ(ErrorsOf("service:\n  log_level: verbose\n"),
             Errors{"service.log_level = verbose: must be one of error | warn | info | debug"});
   EXPECT_EQ(ErrorsOf("service:\n  qos_profile_file: [a]\n"),

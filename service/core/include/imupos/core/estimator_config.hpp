@@ -13,6 +13,13 @@ enum class DetectorKind : std::uint8_t {
 };
 const char* ToString(DetectorKind kind);
 
+// What the tilt a motion leaves at the next rest is taken for (attitude.motion_tilt_model).
+enum class MotionTiltModel : std::uint8_t {
+  kDrift = 0,   // a nav-frame drift rate, tilt over time (Levelling)
+  kGyroErrors,  // the gyro's scale-factor and misalignment error and a drift (GyroCalibration)
+};
+const char* ToString(MotionTiltModel model);
+
 // How a rest's samples give the biases.
 enum class BiasEstimatorKind : std::uint8_t {
   kClippedMean = 0,  // mean of the samples within kClipSpreads robust spreads of the median
@@ -145,9 +152,16 @@ struct AttitudeConfig {
   // smooth move's acceleration would otherwise leak into the low-pass.
   double gyro_rate_error_fraction = 0.005;
   double tilt_correction_max_rate_rad_s = 0.0;
-  // Learn the tilt drift seen over a motion (gravity mismatch at the next rest / duration) and
-  // remove it during later motions.
+  // Learn from the tilt each motion leaves at the next rest and remove it in later motions.
   bool learn_motion_tilt_drift = true;
+  // What that tilt is taken for. kDrift: a drift rate in nav (tilt over time; the default).
+  // kGyroErrors: the gyro's scale-factor and axis-misalignment error (through the rates turned)
+  // and a drift at no rate (GyroCalibration); better where devices turn fast and often, worse
+  // after slow motions on BROAD (docs/estimator.md).
+  MotionTiltModel motion_tilt_model = MotionTiltModel::kDrift;
+  // kGyroErrors: the prior of the drift at no rate (one standard deviation): as large as a gyro
+  // of this kind may drift beside its rate errors once its bias was taken at rest.
+  double tilt_drift_prior_rad_s = 0.002;
   // After a motion, the rest must last this long before the tilt it left is measured against the
   // rest's mean force (tilt drift above) and the rest's own gravity is taken from that mean.
   double rest_compare_s = 0.5;

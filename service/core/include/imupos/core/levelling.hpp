@@ -8,7 +8,8 @@
 //   into it (the attitude at the stop against the rest's mean force, not one noisy window) over
 //   the motion's duration: how fast this device's gyro tilt drifts in motion. Its size bounds
 //   how fast the published tilt may follow the accelerometer; its direction is learned and
-//   removed in later motions (attitude.learn_motion_tilt_drift).
+//   removed in later motions (attitude.learn_motion_tilt_drift), and GyroCalibration learns the
+//   gyro's rate errors from the same tilt.
 #pragma once
 
 #include <Eigen/Core>
@@ -88,6 +89,12 @@ class Levelling {
   double tilt_drift_rate_rad_s() const noexcept { return tilt_drift_rate_rad_s_; }
   // Learned drift to remove during motion (nav, rad/s; zero when not learning).
   const Eigen::Vector3d& drift_rate_nav_rad_s() const noexcept { return drift_rate_nav_; }
+  // The tilt correction (nav, z zero) the last LearnTiltDrift measured: the rotation that levels
+  // the stop's attitude to the rest's force.
+  // Valid when measured_tilt(): the last LearnTiltDrift compared a motion long enough, and found
+  // its tilt plausible.
+  const Eigen::Vector3d& rest_tilt_correction_nav_rad() const noexcept { return tilt_correction_; }
+  bool measured_tilt() const noexcept { return measured_tilt_; }
   // Stops whose tilt was too large to be a drift (since Reset).
   std::uint64_t implausible_drifts() const noexcept { return implausible_drifts_; }
 
@@ -103,6 +110,8 @@ class Levelling {
   bool rest_compared_ = true;   // this rest's tilt comparison is done (or not wanted)
   double tilt_drift_rate_rad_s_ = 0.0;
   Eigen::Vector3d drift_rate_nav_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tilt_correction_ = Eigen::Vector3d::Zero();
+  bool measured_tilt_ = false;
   std::uint64_t implausible_drifts_ = 0;
 };
 

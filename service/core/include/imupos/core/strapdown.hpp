@@ -23,6 +23,10 @@ struct StrapdownModel {
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();           // body
   Eigen::Vector3d reference_force_nav_m_s2 = Eigen::Vector3d::Zero();  // the rest's force
   Eigen::Vector3d drift_rate_nav_rad_s = Eigen::Vector3d::Zero();      // tilt drift removed
+  // The gyro's learned scale-factor and misalignment error K (GyroCalibration): the rate turned
+  // by is w - K w. Applied only when correct_rate_error.
+  Eigen::Matrix3d rate_error = Eigen::Matrix3d::Zero();
+  bool correct_rate_error = false;
 };
 
 // What one moving step measured, for the published tilt.
