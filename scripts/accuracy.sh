@@ -162,6 +162,22 @@ if [ -d "$data" ] && BUILD_DIR="$build_dir" IMUPOS_SHARED_DATA_DIR="$data" \
   done
   default_row="$(grep -F '| **all trials** |' "$work/rec/report.md" |
     sed 's/^| \*\*all trials\*\* |/| statistical (default) |/')"
+  # The gyro-error model of the motion tilt (attitude.motion_tilt_model: gyro_errors) beside the
+  # default drift model: every pooled row of both.
+  printf 'attitude:\n  motion_tilt_model: gyro_errors\n' >"$work/gyro_errors.yaml"
+  BUILD_DIR="$build_dir" IMUPOS_SHARED_DATA_DIR="$data" "$root/scripts/recordings.sh" \
+    "$work/rec_gyro_errors" --config "$work/gyro_errors.yaml" >>"$work/rec.log" 2>&1
+  pooled_rows() {  # REPORT LABEL: the pooled rows of a report, the label before each set
+    awk '/^[*][*]Pooled[*][*]/ { on = 1; next } on && /^[|]/ { print; seen = 1; next } seen { exit }' "$1" |
+      grep -v -e '^| set |' -e '^|---' | sed "s/^| \([^|]*\) |/| \1 | $2 |/"
+  }
+  tilt_rows="$(paste -d '\n' <(pooled_rows "$work/rec/report.md" drift) \
+    <(pooled_rows "$work/rec_gyro_errors/report.md" gyro_errors))"
+  incl_drift="$(/usr/bin/python3 "$root/scripts/lib/recordings_report.py" "$work/rec/results.tsv" \
+    --summary | awk '$1 == "broad_incl_rmse_mean_deg" { printf "%.2f", $2 }')"
+  incl_gyro="$(/usr/bin/python3 "$root/scripts/lib/recordings_report.py" \
+    "$work/rec_gyro_errors/results.tsv" --summary |
+    awk '$1 == "broad_incl_rmse_mean_deg" { printf "%.2f", $2 }')"
 elif [ -d "$data" ]; then
   echo "accuracy: scripts/recordings.sh failed:" >&2
   cat "$work/rec.log" >&2
@@ -307,6 +323,17 @@ paper_still() {
     echo "|---|---|---|---|---|---|---|"
     echo "$default_row"
     printf '%s' "$paper_rows"
+    echo
+    echo "### BROAD with the gyro-error model of the motion tilt (\`attitude.motion_tilt_model: gyro_errors\`)"
+    echo
+    echo "The tilt each motion leaves at the next rest taken for a drift rate (\`drift\`, the default) or"
+    echo "for the gyro's scale-factor and misalignment error plus a drift (\`gyro_errors\`, docs/estimator.md)."
+    echo "Pooled as above, imupos / plain (plain ÷ imupos); inclination RMSE during motion, mean over"
+    echo "the trials: $incl_drift° (drift) and $incl_gyro° (gyro_errors)."
+    echo
+    echo "| set | model | onsets | 0.5 s | 1 s | 2 s | 3 s | 5 s |"
+    echo "|---|---|---|---|---|---|---|---|"
+    echo "$tilt_rows"
     echo
     /usr/bin/python3 "$root/scripts/lib/recordings_report.py" "$work/rec/results.tsv" --targets
   else
