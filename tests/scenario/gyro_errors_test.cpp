@@ -1,12 +1,12 @@
 // attitude.motion_tilt_model gyro_errors against drift on a consumer gyro whose scale factor and
 // axis misalignment are off within the class the configuration assumes (gyro_rate_error_fraction
-// 0.5 %: the BMI model's noise and biases with scale factors of +-0.4 % and misalignment of
-// +-2 mrad; a larger error leaves tilts beyond the budget, which are refused as no drift): a device
+// 0.5 %: the BMI model's white noise with scale factors of +-0.4 % and misalignment of +-2 mrad;
+// a larger error leaves tilts beyond the budget, which are refused as no drift): a device
 // that turns a full circle about one horizontal axis, rests, turns about the other, and does it
 // again. What the rests after the first two turns measure tells the rate errors; during the last
-// two the gyro_errors model removes them and the published tilt stays nearer the truth. The
-// accelerometer is ideal, so that the tilt against the truth is the gyro's alone (a bias would
-// tilt every rest's level by its own angle).
+// two the gyro_errors model removes them and the published tilt stays nearer the truth. Neither
+// triad has a bias, so that the tilt against the truth is the gyro's rate errors' alone (an
+// accelerometer bias would tilt every rest's level by its own angle).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,13 +34,9 @@ sim::Trajectory TurnsWithRests() {
 }
 
 sim::SensorModel GyroWithRateErrors() {
-  sim::SensorModel m = sim::BmiModel();
+  sim::SensorModel m = sim::WhiteNoiseOnly(sim::BmiModel());
   m.gyro_scale_factor = 0.004;
   m.gyro_misalignment_rad = 0.002;
-  m.accel_turn_on_bias_m_s2 = 0.0;
-  m.accel_bias_instability_m_s2 = 0.0;
-  m.accel_scale_factor = 0.0;
-  m.accel_misalignment_rad = 0.0;
   return m;
 }
 
