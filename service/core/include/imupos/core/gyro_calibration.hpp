@@ -10,8 +10,9 @@
 //     phi = A vec(K) + T d,    A[i][3j + k] = integral of R_nav_body[i][j] w_k dt,
 // over the time T since the attitude was last levelled, of which the rest after the motion
 // measures the horizontal part (the yaw is no tilt). Each rest adds those two equations to a
-// least-squares estimate of the 11 parameters whose prior is the sensor class's bounds: K within
-// attitude.gyro_rate_error_fraction per entry, d within attitude.tilt_drift_prior_rad_s.
+// least-squares estimate of the 11 parameters whose prior is the sensor class's bounds: K's
+// entries within attitude.gyro_rate_error_fraction / sqrt(3) each (so that |K w| is about that
+// fraction of |w|), d within attitude.tilt_drift_prior_rad_s.
 // A motion that turned one way teaches the entries it excited; one that did not turn teaches d.
 // Evidence that contradicts the model (a tilt beyond the budget, Levelling) drops all of it.
 #pragma once
