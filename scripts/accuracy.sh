@@ -173,11 +173,12 @@ if [ -d "$data" ] && BUILD_DIR="$build_dir" IMUPOS_SHARED_DATA_DIR="$data" \
   }
   tilt_rows="$(paste -d '\n' <(pooled_rows "$work/rec/report.md" drift) \
     <(pooled_rows "$work/rec_gyro_errors/report.md" gyro_errors))"
-  incl_drift="$(/usr/bin/python3 "$root/scripts/lib/recordings_report.py" "$work/rec/results.tsv" \
-    --summary | awk '$1 == "broad_incl_rmse_mean_deg" { printf "%.2f", $2 }')"
-  incl_gyro="$(/usr/bin/python3 "$root/scripts/lib/recordings_report.py" \
-    "$work/rec_gyro_errors/results.tsv" --summary |
-    awk '$1 == "broad_incl_rmse_mean_deg" { printf "%.2f", $2 }')"
+  mean_inclination() {  # RESULTS.tsv: the mean over the BROAD trials of the inclination RMSE
+    /usr/bin/python3 "$root/scripts/lib/recordings_report.py" "$1" --summary |
+      awk '$1 == "broad_incl_rmse_mean_deg" { printf "%.2f", $2 }'
+  }
+  incl_drift="$(mean_inclination "$work/rec/results.tsv")"
+  incl_gyro="$(mean_inclination "$work/rec_gyro_errors/results.tsv")"
 elif [ -d "$data" ]; then
   echo "accuracy: scripts/recordings.sh failed:" >&2
   cat "$work/rec.log" >&2

@@ -119,9 +119,13 @@ class StateMachine {
   void CompareRest(std::int64_t t_ns) noexcept;
   StrapdownModel Model() const noexcept {
     return StrapdownModel{estimates_.bias().gyro_body_rad_s, estimates_.ReferenceForceNav(),
-                          gyro_cal_.active() ? gyro_cal_.drift_correction_nav_rad_s()
-                                             : levelling_.drift_rate_nav_rad_s(),
-                          gyro_cal_.rate_error(), gyro_cal_.learned()};
+                          DriftRemovedNav(), gyro_cal_.rate_error(), gyro_cal_.learned()};
+  }
+  // The nav rotation rate a moving step adds against the learned tilt drift: the motion tilt
+  // model's (attitude.motion_tilt_model).
+  const Eigen::Vector3d& DriftRemovedNav() const noexcept {
+    return gyro_cal_.active() ? gyro_cal_.drift_correction_nav_rad_s()
+                              : levelling_.drift_rate_nav_rad_s();
   }
   // A moving step of the strapdown, followed by the published tilt.
   void MovingStep(const ImuSample& s, double dt_s) noexcept;
@@ -480,7 +484,7 @@ void StateMachine::CompareRest(std::int64_t t_ns) noexcept {
   levelling_.MarkCompared();
   RestStats st;
   if (!estimates_.Stats(t_ns, &st)) return;
-  const Eigen::Vector3d drift_removed_nav_rad_s = Model().drift_rate_nav_rad_s;
+  const Eigen::Vector3d drift_removed_nav_rad_s = DriftRemovedNav();  // before it learns
   if (!levelling_.LearnTiltDrift(st.accel_mean)) {
     gyro_cal_.Forget();
   } else if (levelling_.measured_tilt()) {

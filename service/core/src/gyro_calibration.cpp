@@ -35,16 +35,11 @@ void GyroCalibration::Reset() noexcept {
 
 void GyroCalibration::Unlevelled(const Eigen::Vector3d& w_body_rad_s,
                                  const Eigen::Quaterniond& q_nav_body, double dt_s) noexcept {
-  // The horizontal rows of R_nav_body, each times the rate: 18 products a step.
-  const double w = q_nav_body.w(), x = q_nav_body.x(), y = q_nav_body.y(), z = q_nav_body.z();
-  const Eigen::Vector3d r0(1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z),
-                           2.0 * (x * z + w * y));
-  const Eigen::Vector3d r1(2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z),
-                           2.0 * (y * z - w * x));
+  // The horizontal rows of R_nav_body, each entry times the rate: 18 products a step.
+  const Eigen::Matrix3d r = q_nav_body.toRotationMatrix();
   const Eigen::RowVector3d wd = (w_body_rad_s * dt_s).transpose();
-  for (int j = 0; j < 3; ++j) {
-    rotation_rate_integral_.block<1, 3>(0, 3 * j) += r0(j) * wd;
-    rotation_rate_integral_.block<1, 3>(1, 3 * j) += r1(j) * wd;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 3; ++j) rotation_rate_integral_.block<1, 3>(i, 3 * j) += r(i, j) * wd;
   }
   unlevelled_s_ += dt_s;
 }
