@@ -61,6 +61,7 @@ endfunction()
 
 # One CTest test per case, so each reports (and times out) on its own.
 imupos_integration_tests_of(imupos_integration_tests
+    AnOrphanPortIsRemovedAndAPortWithItsLockLeftIsALeak
     SingleDeviceMatchesOfflineReplay
     TwentyDevicesEstimatedIndependently
     LateJoinerGetsCurrentBiasAndStillness

@@ -70,8 +70,9 @@ class ServiceTest : public ::testing::Test {
       EXPECT_TRUE(WaitUntil([&] { return !FileExists(f); }, seconds(5))) << f << " left behind";
     }
     if (domain_ >= 0) {
-      EXPECT_TRUE(WaitUntil([&] { return ShmPortFilesOfDomain(domain_).empty(); }, seconds(5)))
-          << "shared-memory port files of domain " << domain_ << " left behind";
+      std::string shm_left;
+      EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain_, seconds(5), &shm_left))
+          << "shared-memory ports of domain " << domain_ << " left open: " << shm_left;
     }
   }
 
@@ -263,6 +264,37 @@ StreamSpec Device(const std::string& id, std::uint64_t seed, double roll_deg = 0
   s.roll_deg = roll_deg;
   s.pitch_deg = pitch_deg;
   return s;
+}
+
+// The clean-up check every DDS test ends with: a port whose listener's lock is gone is an orphan a
+// sender re-created (removed, not a failure); a port whose lock stays is one a process left open.
+// Made-up files of a free domain: no participant is involved.
+TEST(ShmCleanCheck, AnOrphanPortIsRemovedAndAPortWithItsLockLeftIsALeak) {
+  const int domain = PickFreeDomain();
+  ASSERT_GE(domain, 0);
+  const std::string orphan = std::to_string(testing::FirstPortOfDomain(domain) + 11);
+  const std::string owned = std::to_string(testing::FirstPortOfDomain(domain) + 13);
+  const auto touch = [](const std::string& name) {
+    std::ofstream("/dev/shm/" + name) << "x";
+    return "/dev/shm/" + name;
+  };
+  const std::string orphan_port = touch("fastrtps_port" + orphan);
+  const std::string orphan_mutex = touch("sem.fastrtps_port" + orphan + "_mutex");
+  const std::vector<std::string> owned_files = {touch("fastrtps_port" + owned),
+                                                touch("fastrtps_port" + owned + "_el"),
+                                                touch("sem.fastrtps_port" + owned + "_mutex")};
+  std::vector<std::string> orphans = testing::OrphanShmPortFilesOfDomain(domain);
+  std::sort(orphans.begin(), orphans.end());
+  EXPECT_EQ(orphans, (std::vector<std::string>{orphan_port, orphan_mutex}));
+
+  std::string left;
+  EXPECT_FALSE(ShmOfDomainCleanAfterStop(domain, std::chrono::milliseconds(100), &left));
+  EXPECT_NE(left.find(owned_files[1]), std::string::npos) << left;
+  EXPECT_TRUE(FileExists(orphan_port)) << "nothing is removed while a port is still owned";
+
+  for (const std::string& f : owned_files) std::remove(f.c_str());
+  EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain, std::chrono::milliseconds(100), &left)) << left;
+  EXPECT_TRUE(ShmPortFilesOfDomain(domain).empty());
 }
 
 // 1. One simulated device: pose, bias and stillness on the topics equal the offline estimate, and
@@ -1335,7 +1367,8 @@ TEST_F(ServiceTest, LoopbackGuardNamesTheNetworkProfilesSockets) {
       << "a namespace without a route off the host is contained";
   contained.Signal(SIGTERM);
   EXPECT_EQ(contained.Wait(seconds(10)), 0) << contained.Log();
-  EXPECT_TRUE(WaitUntil([&] { return ShmPortFilesOfDomain(domain).empty(); }, seconds(5)));
+  std::string shm_left;
+  EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain, seconds(5), &shm_left)) << shm_left;
 }
 
 // No allocation per sample in imupos code once a device is warm: the service worker's
@@ -1420,7 +1453,8 @@ TEST_F(ServiceTest, SampleToPoseLatency) {
   EXPECT_EQ(relay.Wait(seconds(10)), 0);
   std::cout << "imupos-service: " << service_line << "bare relay:     " << bare.Log();
   EXPECT_NE(service_line.find("latency: n="), std::string::npos);
-  EXPECT_TRUE(WaitUntil([&] { return ShmPortFilesOfDomain(relay_domain).empty(); }, seconds(5)));
+  std::string shm_left;
+  EXPECT_TRUE(ShmOfDomainCleanAfterStop(relay_domain, seconds(5), &shm_left)) << shm_left;
 }
 
 // A reader's listener that keeps every valid sample, for the test to read.

@@ -97,6 +97,7 @@ bool FileExists(const std::string& path);
 // uses TestDdsProfile().
 using testing::DomainInUse;
 using testing::PickFreeDomain;
+using testing::ShmOfDomainCleanAfterStop;
 using testing::ShmPortFilesOfDomain;
 using testing::TestDdsProfile;
 

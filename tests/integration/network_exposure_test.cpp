@@ -78,8 +78,9 @@ class NetworkExposureTest : public ::testing::Test {
 
   void TearDown() override {
     clients_.clear();
-    EXPECT_TRUE(WaitUntil([&] { return ShmPortFilesOfDomain(domain_).empty(); }, seconds(10)))
-        << "shared-memory port files of domain " << domain_ << " left behind";
+    std::string shm_left;
+    EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain_, seconds(10), &shm_left))
+        << "shared-memory ports of domain " << domain_ << " left open: " << shm_left;
   }
 
   std::vector<std::string> Dds(const std::string& profile, const std::string& interfaces) const {

@@ -131,8 +131,8 @@ TEST(PartitionPermissions, ADeviceGrantedOnePartitionGetsNoWriterInAnotherOrInNo
     EXPECT_NE(service.Reader(dds::InputPartitions()), nullptr);
     EXPECT_EQ(service.Reader({"elsewhere"}), nullptr) << "a partition its grant does not name";
   }
-  EXPECT_TRUE(
-      WaitUntil([&] { return ShmPortFilesOfDomain(domain).empty(); }, std::chrono::seconds(10)));
+  std::string shm_left;
+  EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain, std::chrono::seconds(10), &shm_left)) << shm_left;
 }
 
 // Unsecured, one participant (matching is local and immediate): the service's input reader in
@@ -158,8 +158,8 @@ TEST(PartitionPermissions, AnInputReaderInNoneAndDeviceStarMatchesWritersInNoneA
     EXPECT_EQ(MatchedReaders(own), 1);
     EXPECT_EQ(MatchedReaders(other), 0);
   }
-  EXPECT_TRUE(
-      WaitUntil([&] { return ShmPortFilesOfDomain(domain).empty(); }, std::chrono::seconds(10)));
+  std::string shm_left;
+  EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain, std::chrono::seconds(10), &shm_left)) << shm_left;
 }
 
 }  // namespace

@@ -51,8 +51,9 @@ class SecurityTest : public ::testing::Test {
                 << log.substr(log.size() > 6000 ? log.size() - 6000 : 0) << "\n";
     }
     service_.reset();
-    EXPECT_TRUE(WaitUntil([&] { return ShmPortFilesOfDomain(domain_).empty(); }, seconds(5)))
-        << "shared-memory port files of domain " << domain_ << " left behind";
+    std::string shm_left;
+    EXPECT_TRUE(ShmOfDomainCleanAfterStop(domain_, seconds(5), &shm_left))
+        << "shared-memory ports of domain " << domain_ << " left open: " << shm_left;
   }
 
   // scripts/security.sh into dir: `devices` devices, one pose client, the service, an operator.

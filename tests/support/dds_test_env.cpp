@@ -3,12 +3,16 @@
 #include <dirent.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <set>
 #include <sstream>
+
+#include "child_process.hpp"
 
 namespace imupos::testing {
 
@@ -34,6 +38,56 @@ std::vector<std::string> ShmPortFilesOfDomain(int domain_id) {
   }
   closedir(dir);
   return out;
+}
+
+namespace {
+
+// The orphans among a domain's files (OrphanShmPortFilesOfDomain).
+std::vector<std::string> OrphansAmong(const std::vector<std::string>& files) {
+  const auto has = [&files](const std::string& path) {
+    return std::find(files.begin(), files.end(), path) != files.end();
+  };
+  const std::string port_prefix = "/dev/shm/fastrtps_port";
+  std::vector<std::string> out;
+  for (const std::string& f : files) {
+    if (f.compare(0, port_prefix.size(), port_prefix) != 0) continue;
+    const std::string digits = f.substr(port_prefix.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (has(f + "_el")) continue;
+    out.push_back(f);
+    const std::string mutex = "/dev/shm/sem.fastrtps_port" + digits + "_mutex";
+    if (has(mutex)) out.push_back(mutex);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> OrphanShmPortFilesOfDomain(int domain_id) {
+  return OrphansAmong(ShmPortFilesOfDomain(domain_id));
+}
+
+bool ShmOfDomainCleanAfterStop(int domain_id, std::chrono::milliseconds bound, std::string* left) {
+  const auto owned_left = [domain_id] {
+    const std::vector<std::string> files = ShmPortFilesOfDomain(domain_id);
+    return files.size() != OrphansAmong(files).size();
+  };
+  left->clear();
+  if (!WaitUntil([&] { return !owned_left(); }, bound)) {
+    for (const std::string& f : ShmPortFilesOfDomain(domain_id)) *left += f + " ";
+    return false;
+  }
+  int removed = 0;
+  for (const std::string& f : OrphanShmPortFilesOfDomain(domain_id)) {
+    if (std::remove(f.c_str()) == 0 && f.find("/sem.") == std::string::npos) ++removed;
+  }
+  if (removed > 0) {
+    std::printf(
+        "domain %d: %d orphan shared-memory port(s), re-created by a sender after their "
+        "owners left, removed\n",
+        domain_id, removed);
+  }
+  return true;
 }
 
 namespace {
