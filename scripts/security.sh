@@ -239,7 +239,10 @@ make_identity operator "imupos/command" "imupos/command_reply"
 make_identity probe "$inputs" "$outputs"
 
 # Every imupos topic (and any other, e.g. ROS 2's rt/...) encrypted, its discovery and liveliness
-# too; only authenticated participants with permissions for the domain may join.
+# too; only authenticated participants with permissions for the domain may join. No RTPS
+# (whole-message) protection on top: Fast DDS 2.9.1 does not leave room for it when it fills a
+# message, and aborts the participant (docs/security.md, "Why no RTPS protection"); every
+# submessage of every topic and of discovery and liveliness is still encrypted on its own.
 topic_rule() {
   cat <<XML
         <topic_rule>
@@ -264,7 +267,7 @@ cat > "$out/governance.xml" <<XML
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
 $(topic_rule 'imupos/*')
 $(topic_rule '*')

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -113,7 +114,9 @@ Store StoreOf(X509* ca) {
 }
 
 // Empty when the S/MIME document at path verifies against store, else why not.
-std::string VerifySigned(const std::string& path, X509_STORE* store) {
+// Verifies the S/MIME document at path against store: what is wrong, or empty (and the signed
+// text in *text).
+std::string VerifySigned(const std::string& path, X509_STORE* store, std::string* text) {
   Bio in(BIO_new_file(path.c_str(), "r"));
   if (!in) return "cannot be read";
   BIO* content_raw = nullptr;
@@ -126,7 +129,39 @@ std::string VerifySigned(const std::string& path, X509_STORE* store) {
            "another CA: " +
            OpensslError() + ")";
   }
+  char* data = nullptr;
+  const long size = BIO_get_mem_data(out.get(), &data);
+  if (data != nullptr && size > 0) text->assign(data, static_cast<std::size_t>(size));
   return {};
+}
+
+// What a governance document asks for that this build of Fast DDS cannot serve: RTPS protection
+// (rtps_protection_kind SIGN or ENCRYPT, per domain rule). Fast DDS 2.9.1 fills a message to the
+// size of its buffer less the statistics submessage, then protects it as a whole, which makes it
+// longer: the statistics submessage no longer fits and an assertion aborts the process (or, when
+// the protected message does not fit at all, the message is dropped). It happens when a writer
+// sends a full message, as repairs after a reader fell behind do: under load, not in a quiet
+// test. Protection per submessage (data, metadata, discovery, liveliness) is sized in advance.
+std::vector<std::string> UnservableGovernance(const std::string& text) {
+  std::vector<std::string> problems;
+  const std::string open = "<rtps_protection_kind>";
+  const std::string close = "</rtps_protection_kind>";
+  for (std::size_t at = text.find(open); at != std::string::npos; at = text.find(open, at)) {
+    at += open.size();
+    const std::size_t end = text.find(close, at);
+    if (end == std::string::npos) break;
+    std::string kind = text.substr(at, end - at);
+    const auto blank = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+    while (!kind.empty() && blank(kind.back())) kind.pop_back();
+    while (!kind.empty() && blank(kind.front())) kind.erase(kind.begin());
+    if (kind != "NONE") {
+      problems.push_back("rtps_protection_kind " + kind +
+                         ": must be NONE: Fast DDS 2.9.1 aborts a participant whose RTPS-protected "
+                         "message fills its buffer (docs/security.md, \"Why no RTPS "
+                         "protection\"); protect the topics, discovery and liveliness instead");
+    }
+  }
+  return problems;
 }
 
 }  // namespace
@@ -175,8 +210,14 @@ std::vector<std::string> VerifySecurityFiles(const SecurityFiles& files) {
     const std::pair<const char*, const std::string*> documents[] = {
         {"governance", &files.governance}, {"permissions", &files.permissions}};
     for (const auto& [name, path] : documents) {
-      const std::string why = store ? VerifySigned(*path, store.get()) : OpensslError();
+      std::string text;
+      const std::string why = store ? VerifySigned(*path, store.get(), &text) : OpensslError();
       if (!why.empty()) problem(name, *path, why);
+      if (why.empty() && path == &files.governance) {
+        for (const std::string& unservable : UnservableGovernance(text)) {
+          problem(name, *path, unservable);
+        }
+      }
     }
   }
   ERR_clear_error();

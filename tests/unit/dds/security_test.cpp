@@ -154,6 +154,39 @@ TEST_F(SecurityFilesTest, AnotherIdentitysKeyAndADocumentSignedByTheWrongCaAreNa
       << problems;
 }
 
+// A governance signed by the right CA that asks for RTPS protection: Fast DDS 2.9.1 would take
+// it and abort later, under load, when a protected message fills its buffer.
+TEST_F(SecurityFilesTest, AGovernanceAskingForRtpsProtectionIsRefusedNamingTheKindAndTheRule) {
+  SecurityFiles f = SecurityFilesInDir(*dir_, "service");
+  std::ifstream in(*dir_ + "/governance.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::string none = "<rtps_protection_kind>NONE</rtps_protection_kind>";
+  const auto at = xml.find(none);
+  ASSERT_NE(at, std::string::npos) << "scripts/security.sh asks for RTPS protection";
+  for (const char* kind : {"ENCRYPT", "SIGN"}) {
+    SCOPED_TRACE(kind);
+    std::string asking = xml;
+    asking.replace(at, none.size(),
+                   std::string("<rtps_protection_kind> ") + kind + " </rtps_protection_kind>");
+    const std::string xml_path = *dir_ + "/governance_rtps.xml";
+    std::ofstream(xml_path) << asking;
+    f.governance = *dir_ + "/governance_rtps_" + kind + ".p7s";
+    const std::string sign =
+        "openssl smime -sign -text -in '" + xml_path + "' -out '" + f.governance + "' -signer '" +
+        *dir_ + "/permissions_ca.pem' -inkey '" + *dir_ + "/ca/permissions_ca.key.pem'";
+    ASSERT_EQ(std::system(sign.c_str()), 0) << sign;
+    const std::vector<std::string> problems = VerifySecurityFiles(f);
+    ASSERT_EQ(problems.size(), 1u) << Joined(problems);
+    EXPECT_EQ(problems[0].rfind("governance " + f.governance + ": rtps_protection_kind " + kind +
+                                    ": must be NONE: Fast DDS 2.9.1 aborts",
+                                0),
+              0u)
+        << problems[0];
+  }
+}
+
 TEST_F(SecurityFilesTest, ACertificateOfAnotherCaIsNamed) {
   SecurityFiles f = SecurityFilesInDir(*dir_, "device-0");
   f.identity_ca = *dir_ + "/permissions_ca.pem";

@@ -44,8 +44,10 @@ std::vector<std::string> CheckSecurityFiles(const SecurityFiles& files);
 // none: the identity certificate must verify against the identity CA (and be within its
 // validity period), the private key must be the certificate's, and the governance and the
 // permissions must be S/MIME documents whose signature verifies against the permissions CA
-// (a tampered or re-signed document does not). Fast DDS itself says only that the participant
-// could not be created. Call after CheckSecurityFiles found nothing.
+// (a tampered or re-signed document does not), and the governance must not ask for RTPS
+// protection (rtps_protection_kind other than NONE), which Fast DDS 2.9.1 cannot serve without
+// aborting under load (docs/security.md). Fast DDS itself says only that the participant could
+// not be created. Call after CheckSecurityFiles found nothing.
 std::vector<std::string> VerifySecurityFiles(const SecurityFiles& files);
 
 // "file:///abs/path" for a path (a relative one is made absolute against the working directory).
