@@ -80,6 +80,11 @@ void PrintSummary(const Options& options, const std::vector<std::string>& ids,
       sent.sent_s, elapsed_s > 0.0 ? sent.sent_s / elapsed_s : 0.0,
       static_cast<unsigned long long>(sender.failures()), sender.failures() == 1 ? "" : "s",
       acked ? "acknowledged" : "NOT acknowledged");
+  if (options.wait_when_full) {
+    std::printf("imupos-headset: %llu write%s waited for the readers (%.2f s)\n",
+                static_cast<unsigned long long>(sender.waits()), sender.waits() == 1 ? "" : "s",
+                sender.wait_s());
+  }
   if (!options.truth.empty()) {
     std::printf("imupos-headset: truth written to %s\n", options.truth.c_str());
   }
@@ -122,9 +127,12 @@ int Run(const Options& options) {
     return kExitFailed;
   }
   // Each device in its own partition (or all in --partition's).
-  clients::ImuSenderOptions sending{
-      options.dds, static_cast<std::size_t>(options.batch), "imupos-headset", false, true,
-      std::nullopt};
+  clients::ImuSenderOptions sending{options.dds,
+                                    static_cast<std::size_t>(options.batch),
+                                    "imupos-headset",
+                                    options.wait_when_full,
+                                    true,
+                                    std::nullopt};
   if (options.partition_given) sending.partition = options.partition;
   ImuSender sender(sending, ids);
   std::fprintf(stderr, "imupos-headset: waiting up to %.0f s for a reader of %s on domain %ld\n",

@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "usage: imupos-headset [--scenario NAME --sensor bmi|stim300|ideal --seed N [--rate HZ]\n"
     "                       [--truth OUT.csv] | --csv IMU.csv]\n"
     "                      [--devices N | --device-id ID] [--partition NAME] [--speed X]\n"
-    "                      [--batch K]\n"
+    "                      [--batch K] [--wait-when-full]\n"
     "                      [--domain ID] [--qos FILE] [--dds-profile NAME] [--wait S]\n"
     "\n"
     "Publishes IMU readings to imupos-service, as a headset would: from the simulator (by\n"
@@ -93,6 +93,10 @@ void AddSendOptions(CLI::App& app, Options* a) {
               "imupos/imu)")
       ->type_name("K")
       ->default_str("")
+      ->group(group);
+  app.add_flag("--wait-when-full", a->wait_when_full,
+               "wait for the readers instead of overwriting the oldest readings they have not "
+               "acknowledged: nothing sent is lost, a slow reader slows the sending")
       ->group(group);
   imupos::clients::AddDdsOptions(app, &a->dds);
   for (const char* dds : {"--domain", "--qos", "--dds-profile"}) app.get_option(dds)->group(group);

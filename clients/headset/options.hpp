@@ -24,7 +24,11 @@ struct Options {
   std::string partition;
   bool partition_given = false;
   double speed = 1.0;
-  long batch = 0;           // 0: single readings
+  long batch = 0;  // 0: single readings
+  // false: the writer profile's KEEP_LAST, a reader too slow loses the oldest readings (a live
+  // sensor cannot wait). true: a write waits for the readers' acknowledgements instead, nothing
+  // sent is lost (a replay that must arrive whole; ImuSenderOptions::wait_when_full).
+  bool wait_when_full = false;
   clients::DdsOptions dds;  // --domain, --qos, --dds-profile
   double wait_s = 15.0;
   double ack_wait_s = 10.0;  // at the end, how long the readers may take to acknowledge

@@ -117,6 +117,8 @@ class SecurityTest : public ::testing::Test {
 
   // imupos-headset sending the 1 m forward-and-back move of device `device` at 10x real time in
   // batches of 10, waiting up to wait_s for the service's reader; extra: more of its options.
+  // It waits when its history is full: the tests count every reading, and a service kept off
+  // the CPU under load must not make the headset overwrite readings not yet delivered.
   ChildProcess& StartHeadset(const std::string& device, const std::vector<std::string>& dds,
                              const std::string& wait_s,
                              const std::vector<std::string>& extra = {}) {
@@ -132,7 +134,8 @@ class SecurityTest : public ::testing::Test {
                                      "--wait",
                                      wait_s,
                                      "--ack-wait",
-                                     "60"};
+                                     "60",
+                                     "--wait-when-full"};
     argv.insert(argv.end(), dds.begin(), dds.end());
     argv.insert(argv.end(), extra.begin(), extra.end());
     return StartClient(argv, "headset-" + device);
