@@ -9,7 +9,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -113,9 +112,8 @@ Store StoreOf(X509* ca) {
   return store;
 }
 
-// Empty when the S/MIME document at path verifies against store, else why not.
-// Verifies the S/MIME document at path against store: what is wrong, or empty (and the signed
-// text in *text).
+// Empty when the S/MIME document at path verifies against store (its signed text then in
+// *text), else why not.
 std::string VerifySigned(const std::string& path, X509_STORE* store, std::string* text) {
   Bio in(BIO_new_file(path.c_str(), "r"));
   if (!in) return "cannot be read";
@@ -135,13 +133,10 @@ std::string VerifySigned(const std::string& path, X509_STORE* store, std::string
   return {};
 }
 
-// What a governance document asks for that this build of Fast DDS cannot serve: RTPS protection
-// (rtps_protection_kind SIGN or ENCRYPT, per domain rule). Fast DDS 2.9.1 fills a message to the
-// size of its buffer less the statistics submessage, then protects it as a whole, which makes it
-// longer: the statistics submessage no longer fits and an assertion aborts the process (or, when
-// the protected message does not fit at all, the message is dropped). It happens when a writer
-// sends a full message, as repairs after a reader fell behind do: under load, not in a quiet
-// test. Protection per submessage (data, metadata, discovery, liveliness) is sized in advance.
+// What a governance document's signed text asks for that Fast DDS 2.9.1 cannot serve: RTPS
+// protection (rtps_protection_kind SIGN or ENCRYPT, in any domain rule), which aborts a
+// participant once a protected message fills its buffer (docs/security.md, "Why no RTPS
+// protection").
 std::vector<std::string> UnservableGovernance(const std::string& text) {
   std::vector<std::string> problems;
   const std::string open = "<rtps_protection_kind>";
@@ -150,10 +145,12 @@ std::vector<std::string> UnservableGovernance(const std::string& text) {
     at += open.size();
     const std::size_t end = text.find(close, at);
     if (end == std::string::npos) break;
-    std::string kind = text.substr(at, end - at);
-    const auto blank = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
-    while (!kind.empty() && blank(kind.back())) kind.pop_back();
-    while (!kind.empty() && blank(kind.front())) kind.erase(kind.begin());
+    const std::string value = text.substr(at, end - at);
+    const char* blanks = " \t\r\n";
+    const std::size_t first = value.find_first_not_of(blanks);
+    const std::string kind = first == std::string::npos
+                                 ? std::string()
+                                 : value.substr(first, value.find_last_not_of(blanks) - first + 1);
     if (kind != "NONE") {
       problems.push_back("rtps_protection_kind " + kind +
                          ": must be NONE: Fast DDS 2.9.1 aborts a participant whose RTPS-protected "
@@ -209,15 +206,15 @@ std::vector<std::string> VerifySecurityFiles(const SecurityFiles& files) {
     Store store = StoreOf(permissions_ca.get());
     const std::pair<const char*, const std::string*> documents[] = {
         {"governance", &files.governance}, {"permissions", &files.permissions}};
+    std::string governance_text;
     for (const auto& [name, path] : documents) {
       std::string text;
       const std::string why = store ? VerifySigned(*path, store.get(), &text) : OpensslError();
       if (!why.empty()) problem(name, *path, why);
-      if (why.empty() && path == &files.governance) {
-        for (const std::string& unservable : UnservableGovernance(text)) {
-          problem(name, *path, unservable);
-        }
-      }
+      if (path == &files.governance) governance_text = text;
+    }
+    for (const std::string& unservable : UnservableGovernance(governance_text)) {
+      problem("governance", files.governance, unservable);
     }
   }
   ERR_clear_error();
